@@ -1,0 +1,9 @@
+find_package(benchmark REQUIRED)
+
+add_executable(bench_sinkhorn bench_sinkhorn.cpp)
+target_link_libraries(bench_sinkhorn PRIVATE gwot::gwot benchmark::benchmark_main gwot_build_flags)
+
+add_executable(bench_assignment bench_assignment.cpp)
+target_link_libraries(bench_assignment PRIVATE gwot::gwot benchmark::benchmark_main gwot_build_flags)
+
+add_subdirectory(peers)

@@ -1,0 +1,1 @@
+# peer comparison drivers (in progress)

@@ -1,0 +1,21 @@
+# Warning, architecture and sanitizer flags shared by every target of the project.
+# They are attached to an INTERFACE target (gwot_build_flags) that is linked PRIVATE,
+# so none of them leak into the installed package's usage requirements.
+add_library(gwot_build_flags INTERFACE)
+target_compile_options(gwot_build_flags INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
+if(GWOT_WERROR)
+  target_compile_options(gwot_build_flags INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-Werror>)
+endif()
+if(GWOT_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native GWOT_HAS_MARCH_NATIVE)
+  if(GWOT_HAS_MARCH_NATIVE)
+    target_compile_options(gwot_build_flags INTERFACE -march=native)
+  endif()
+endif()
+if(GWOT_SANITIZE)
+  target_compile_options(gwot_build_flags INTERFACE
+    -fsanitize=${GWOT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(gwot_build_flags INTERFACE -fsanitize=${GWOT_SANITIZE})
+endif()

@@ -1,0 +1,9 @@
+// Umbrella header: the whole public API of libgwot.
+#pragma once
+
+#include "gwot/assignment.hpp"
+#include "gwot/error.hpp"
+#include "gwot/sinkhorn.hpp"
+#include "gwot/status.hpp"
+#include "gwot/types.hpp"
+#include "gwot/version.hpp"

@@ -1,0 +1,117 @@
+// Entropy-regularised optimal transport by Sinkhorn-Knopp matrix scaling.
+//
+// Problem: given histograms a (n), b (m) with equal mass and a cost matrix M (n x m), find
+//     T* = argmin_{T >= 0, T 1 = a, T^T 1 = b}  <T, M> + reg * sum_ij T_ij log T_ij,
+// whose solution is T* = diag(exp(log_u)) exp(-M / reg) diag(exp(log_v)) (R. Sinkhorn,
+// P. Knopp 1967; M. Cuturi, "Sinkhorn distances", NeurIPS 2013).
+//
+// Methods
+//  * Kernel: the classical scaling iterations v = b / (K^T u), u = a / (K v) on
+//    K = exp(-(M - min M) / reg). Each iteration makes ONE pass over K: the row products K v
+//    and the column products K^T u are fused row by row, so the column marginal used by the
+//    stopping rule comes for free. O(nm) per iteration.
+//  * Log: the same iterations on the log-scalings, stabilised by a log-sum-exp per row; one
+//    exp per entry per iteration. Safe for any reg > 0.
+//  * EpsilonScaling: log-domain iterations on a decreasing sequence of regularisations,
+//    each warm-started from the previous one, ending at reg; for very small reg, where plain
+//    iterations converge slowly.
+//  * Auto (default): Kernel when the kernel range (max M - min M) / reg is small enough that
+//    neither K nor the scalings can under- or overflow, EpsilonScaling when it exceeds
+//    SinkhornOptions::epsilon_scaling_threshold, Log otherwise; a Kernel run that meets a
+//    numerical failure resumes in the log domain from its last finite iterate.
+//
+// Stopping rule (POT's): every check_every iterations, the norm of the column-marginal error
+// T^T 1 - b (the row marginals are exact after the u-update) is compared with tol.
+// Defaults equal POT's ot.sinkhorn: 1000 iterations, tol 1e-9, L2 norm, checked every 10.
+//
+// Parallelism: OpenMP over rows when n * m is large; the result does not depend on the
+// number of threads beyond floating-point summation order.
+#pragma once
+
+#include <string>
+
+#include "gwot/status.hpp"
+#include "gwot/types.hpp"
+
+namespace gwot {
+
+enum class SinkhornMethod { Auto, Kernel, Log, EpsilonScaling };
+
+/// Norm of the marginal error used by stopping rules.
+enum class MarginalNorm { L1, L2, Linf };
+
+struct SinkhornOptions {
+  SinkhornMethod method = SinkhornMethod::Auto;
+  /// Maximum number of Sinkhorn iterations (POT numItermax). For EpsilonScaling, the budget
+  /// of the final stage; the intermediate stages have epsilon_scaling_stage_iter each.
+  int max_iter = 1000;
+  /// Stop when the marginal error is below tol (POT stopThr).
+  double tol = 1e-9;
+  /// Check the stopping rule every check_every iterations (POT: 10).
+  int check_every = 10;
+  MarginalNorm norm = MarginalNorm::L2;
+  /// Relative tolerance on |sum a - sum b| / max(sum a, sum b); larger mismatches are
+  /// rejected as invalid input.
+  double mass_tol = 1e-6;
+  /// Auto picks Kernel when (max M - min M) / reg <= this bound (0 = a bound derived from the
+  /// scalar type: 200 for double, 30 for float).
+  double kernel_range_limit = 0.0;
+  /// Auto picks EpsilonScaling when (max M - min M) / reg exceeds this.
+  double epsilon_scaling_threshold = 1e4;
+  /// Regularisation of the first stage as a multiple of (max M - min M) (0 = 1.0).
+  double epsilon_scaling_start = 0.0;
+  /// Ratio between consecutive stages, in (0, 1).
+  double epsilon_scaling_factor = 0.25;
+  /// Iteration budget of each intermediate stage, and its relative tolerance.
+  int epsilon_scaling_stage_iter = 100;
+  double epsilon_scaling_stage_tol = 1e-4;
+  /// OpenMP threads (0 = OpenMP's default); problems with n * m below parallel_min_entries
+  /// run on one thread.
+  int num_threads = 0;
+  Index parallel_min_entries = 1 << 16;
+  /// Form the n x m plan in the result (the potentials are always returned).
+  bool compute_plan = true;
+
+  bool is_valid(std::string* why = nullptr) const;
+  void validate() const;  ///< throws gwot::invalid_argument naming the option
+};
+
+/// Optional warm start: log-scalings (POT's `warmstart=(log u, log v)` convention, so the
+/// potentials of a previous result can be passed back as they are). Empty vectors mean cold
+/// start (u = 1/n, v = 1/m). Only log_u is needed by the iteration (v is recomputed first);
+/// log_v, if given, must have size m and is used as the fallback when the run stops at once.
+template <class Scalar>
+struct SinkhornWarmStart {
+  Vector<Scalar> log_u;
+  Vector<Scalar> log_v;
+};
+
+template <class Scalar>
+struct SinkhornResult {
+  Status status = Status::NumericalFailure;
+  SinkhornMethod method = SinkhornMethod::Auto;  ///< method that produced the result
+  int iterations = 0;
+  double marginal_error = 0.0;  ///< last measured column-marginal error (in options.norm)
+  Matrix<Scalar> plan;          ///< T (empty when options.compute_plan is false)
+  Vector<Scalar> log_u, log_v;  ///< log-scalings: T = diag(e^log_u) e^{-M/reg} diag(e^log_v)
+  Vector<Scalar> f, g;          ///< dual potentials f = reg * log_u, g = reg * log_v
+  double transport_cost = 0.0;  ///< <T, M> (POT's sinkhorn2)
+  double objective = 0.0;       ///< <T, M> + reg * sum T log T
+  std::string message;
+
+  bool converged() const noexcept { return status == Status::Converged; }
+};
+
+/// Sinkhorn-Knopp. a (n) and b (m) are non-negative with equal sums; an empty a (or b) means
+/// uniform weights, as in POT. M is n x m and finite; reg > 0.
+/// Throws gwot::invalid_argument for invalid input or options.
+SinkhornResult<double> sinkhorn(VectorCRef<double> a, VectorCRef<double> b, MatrixCRef<double> M,
+                                double reg, const SinkhornOptions& options = {},
+                                const SinkhornWarmStart<double>& warm_start = {});
+SinkhornResult<float> sinkhorn(VectorCRef<float> a, VectorCRef<float> b, MatrixCRef<float> M,
+                               float reg, const SinkhornOptions& options = {},
+                               const SinkhornWarmStart<float>& warm_start = {});
+
+std::string_view to_string(SinkhornMethod m) noexcept;
+
+}  // namespace gwot

@@ -1,0 +1,1 @@
+// assignment (in progress)

@@ -1,0 +1,1 @@
+// assignment_hungarian (in progress)

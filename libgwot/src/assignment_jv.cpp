@@ -1,0 +1,1 @@
+// assignment_jv (in progress)

@@ -1,0 +1,1 @@
+// assignment_sap (in progress)

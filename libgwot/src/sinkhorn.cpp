@@ -1,0 +1,1 @@
+// Sinkhorn-Knopp solvers (in progress).

@@ -1,0 +1,61 @@
+// Input checks shared by the solvers. Each throws gwot::invalid_argument with a message of
+// the form "<function>: argument '<name>' <problem>", so a user sees which call and which
+// argument to fix.
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include "gwot/error.hpp"
+#include "gwot/types.hpp"
+
+namespace gwot::detail {
+
+[[noreturn]] void throw_invalid(const char* function, const std::string& what);
+[[noreturn]] void throw_invalid_arg(const char* function, const char* arg, const std::string& problem);
+
+std::string describe_index(Index i, Index j);
+
+/// Rejects NaN and +-inf entries.
+template <class Derived>
+void require_finite(const char* function, const char* arg, const Eigen::DenseBase<Derived>& x) {
+  for (Index i = 0; i < x.rows(); ++i)
+    for (Index j = 0; j < x.cols(); ++j) {
+      const auto v = x(i, j);
+      if (!std::isfinite(v))
+        throw_invalid_arg(function, arg,
+                          std::string("has a ") + (std::isnan(v) ? "NaN" : "infinite") +
+                              " entry at " + describe_index(i, j));
+    }
+}
+
+/// Rejects NaN, infinite and negative entries.
+template <class Derived>
+void require_nonnegative_finite(const char* function, const char* arg,
+                                const Eigen::DenseBase<Derived>& x) {
+  require_finite(function, arg, x);
+  for (Index i = 0; i < x.rows(); ++i)
+    for (Index j = 0; j < x.cols(); ++j)
+      if (x(i, j) < 0)
+        throw_invalid_arg(function, arg,
+                          "has a negative entry " + std::to_string(double(x(i, j))) + " at " +
+                              describe_index(i, j));
+}
+
+/// Histograms: non-negative, finite, positive total mass.
+template <class Derived>
+double require_histogram(const char* function, const char* arg,
+                         const Eigen::DenseBase<Derived>& x) {
+  require_nonnegative_finite(function, arg, x);
+  const double s = double(x.sum());
+  if (!(s > 0)) throw_invalid_arg(function, arg, "has zero total mass");
+  return s;
+}
+
+void require_equal_mass(const char* function, const char* arg_a, double sum_a, const char* arg_b,
+                        double sum_b, double rel_tol);
+
+void require_size(const char* function, const char* arg, Index actual, Index expected,
+                  const char* what);
+
+}  // namespace gwot::detail
