@@ -12,6 +12,11 @@ if(GWOT_NATIVE)
   check_cxx_compiler_flag(-march=native GWOT_HAS_MARCH_NATIVE)
   if(GWOT_HAS_MARCH_NATIVE)
     target_compile_options(gwot_build_flags INTERFACE -march=native)
+    # GCC 12's own AVX-512 intrinsic headers trip -Wuninitialized through _mm512_undefined_*
+    # (GCC bug 105593, fixed in GCC 13); Eigen uses them, so -Werror builds would fail.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      target_compile_options(gwot_build_flags INTERFACE -Wno-uninitialized -Wno-maybe-uninitialized)
+    endif()
   endif()
 endif()
 if(GWOT_SANITIZE)

@@ -14,7 +14,9 @@ void throw_invalid_arg(const char* function, const char* arg, const std::string&
 }
 
 std::string describe_index(Index i, Index j) {
-  return "(" + std::to_string(i) + ", " + std::to_string(j) + ")";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "(%lld, %lld)", static_cast<long long>(i), static_cast<long long>(j));
+  return buf;
 }
 
 void require_equal_mass(const char* function, const char* arg_a, double sum_a, const char* arg_b,

@@ -24,8 +24,8 @@ void require_finite(const char* function, const char* arg, const Eigen::DenseBas
       const auto v = x(i, j);
       if (!std::isfinite(v))
         throw_invalid_arg(function, arg,
-                          std::string("has a ") + (std::isnan(v) ? "NaN" : "infinite") +
-                              " entry at " + describe_index(i, j));
+                          std::string(std::isnan(v) ? "has a NaN" : "has an infinite") +
+                              " entry at " + (x.cols() == 1 ? "index " + std::to_string(i) : describe_index(i, j)));
     }
 }
 
@@ -39,7 +39,7 @@ void require_nonnegative_finite(const char* function, const char* arg,
       if (x(i, j) < 0)
         throw_invalid_arg(function, arg,
                           "has a negative entry " + std::to_string(double(x(i, j))) + " at " +
-                              describe_index(i, j));
+                              (x.cols() == 1 ? "index " + std::to_string(i) : describe_index(i, j)));
 }
 
 /// Histograms: non-negative, finite, positive total mass.

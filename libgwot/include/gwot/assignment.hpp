@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "gwot/error.hpp"
 #include "gwot/status.hpp"
 #include "gwot/types.hpp"
 

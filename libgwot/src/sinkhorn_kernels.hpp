@@ -1,0 +1,238 @@
+// The inner loops of the Sinkhorn solvers: one pass over an n x m matrix each, rows split
+// across OpenMP threads, columns accumulated in per-thread buffers and reduced at the end
+// (so no thread writes another's memory and nothing is allocated per iteration).
+#pragma once
+
+#include <omp.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "gwot/sinkhorn.hpp"
+#include "gwot/types.hpp"
+
+namespace gwot::detail {
+
+/// Calls f(begin, end, thread) on contiguous row blocks, one per thread.
+template <class F>
+void for_row_blocks(Index n, int threads, F&& f) {
+  if (threads <= 1) {
+    f(Index(0), n, 0);
+    return;
+  }
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    f(n * t / nt, n * (t + 1) / nt, t);
+  }
+}
+
+/// One length-m buffer per thread for column sums (or maxima).
+template <class S>
+struct ColumnAccumulator {
+  std::vector<Vector<S>> buf;
+  ColumnAccumulator(Index m, int threads) : buf(std::size_t(std::max(threads, 1)), Vector<S>(m)) {}
+  void fill(S value) {
+    for (auto& x : buf) x.setConstant(value);
+  }
+  void sum_into(Vector<S>& out) const {
+    out = buf[0];
+    for (std::size_t t = 1; t < buf.size(); ++t) out += buf[t];
+  }
+  void max_into(Vector<S>& out) const {
+    out = buf[0];
+    for (std::size_t t = 1; t < buf.size(); ++t) out = out.cwiseMax(buf[t]);
+  }
+};
+
+/// One length-m row buffer per thread.
+template <class S>
+struct LogRowScratch {
+  std::vector<Eigen::Array<S, Eigen::Dynamic, 1>> buf;
+  LogRowScratch(Index m, int threads) : buf(std::size_t(std::max(threads, 1)), Eigen::Array<S, Eigen::Dynamic, 1>(m)) {}
+};
+
+template <class S, class X, class B>
+double marginal_error(const X& x, const B& b, MarginalNorm norm) {
+  double e = 0;
+  const Index m = b.size();
+  switch (norm) {
+    case MarginalNorm::L1:
+      for (Index j = 0; j < m; ++j) e += std::abs(double(x[j]) - double(b[j]));
+      return e;
+    case MarginalNorm::L2:
+      for (Index j = 0; j < m; ++j) {
+        const double d = double(x[j]) - double(b[j]);
+        e += d * d;
+      }
+      return std::sqrt(e);
+    case MarginalNorm::Linf:
+      for (Index j = 0; j < m; ++j) e = std::max(e, std::abs(double(x[j]) - double(b[j])));
+      return e;
+  }
+  return e;
+}
+
+/// K = exp(-(M - mmin) / reg). Entries below the smallest normal number are set to exactly 0:
+/// Eigen's vectorised exp clamps its argument (exp(-1000) gives 1e-308, not 0), which would
+/// silently replace an underflowed row by a uniform one instead of reporting the failure.
+template <class S>
+void compute_kernel(const MatrixCRef<S>& M, S reg, S mmin, Matrix<S>& K, int threads) {
+  const S scale = S(-1) / reg;
+  const S lo = std::log(std::numeric_limits<S>::min());
+  for_row_blocks(M.rows(), threads, [&](Index b, Index e, int) {
+    for (Index i = b; i < e; ++i) {
+      auto Ki = K.row(i).array();
+      Ki = (M.row(i).array() - mmin) * scale;
+      Ki = (Ki < lo).select(S(0), Ki.exp());
+    }
+  });
+}
+
+/// s = K^T u.
+template <class S>
+void kernel_transpose_product(const Matrix<S>& K, const Vector<S>& u, Vector<S>& s,
+                              ColumnAccumulator<S>& acc, int threads) {
+  acc.fill(S(0));
+  for_row_blocks(K.rows(), threads, [&](Index b, Index e, int t) {
+    auto& loc = acc.buf[std::size_t(t)];
+    for (Index i = b; i < e; ++i)
+      if (u[i] != S(0)) loc.noalias() += u[i] * K.row(i).transpose();
+  });
+  acc.sum_into(s);
+}
+
+/// The fused kernel iteration: u_i = a_i / (K v)_i for every row, and s = K^T u with the new
+/// u, in one pass over K. Returns false when a row with positive mass has (K v)_i <= 0.
+template <class S>
+bool kernel_fused_pass(const Matrix<S>& K, const S* a, const Vector<S>& v, Vector<S>& u, Vector<S>& s,
+                       ColumnAccumulator<S>& acc, int threads) {
+  acc.fill(S(0));
+  int bad = 0;
+  for_row_blocks(K.rows(), threads, [&](Index b, Index e, int t) {
+    auto& loc = acc.buf[std::size_t(t)];
+    int my_bad = 0;
+    for (Index i = b; i < e; ++i) {
+      if (a[i] == S(0)) {
+        u[i] = S(0);
+        continue;
+      }
+      const auto Ki = K.row(i);
+      const S r = Ki.dot(v.transpose());
+      if (!(r > S(0))) my_bad = 1;
+      const S ui = a[i] / r;
+      u[i] = ui;
+      loc.noalias() += ui * Ki.transpose();
+    }
+    if (my_bad) {
+#pragma omp atomic write
+      bad = 1;
+    }
+  });
+  acc.sum_into(s);
+  return bad == 0;
+}
+
+/// The fused log-domain iteration: for each row, lu_i = log a_i - LSE_j(lv_j - M_ij / reg), and
+/// s = column sums of the plan exp(lu_i + lv_j - M_ij / reg), with one exp per entry.
+template <class S>
+void log_fused_row_pass(const MatrixCRef<S>& M, S inv_reg, const S* a, const Vector<S>& log_a,
+                        const Vector<S>& lv, Vector<S>& lu, Vector<S>& s, ColumnAccumulator<S>& acc,
+                        LogRowScratch<S>& scratch, int threads) {
+  acc.fill(S(0));
+  for_row_blocks(M.rows(), threads, [&](Index b, Index e, int th) {
+    auto& loc = acc.buf[std::size_t(th)];
+    auto& t = scratch.buf[std::size_t(th)];
+    for (Index i = b; i < e; ++i) {
+      if (a[i] == S(0)) {
+        lu[i] = -std::numeric_limits<S>::infinity();
+        continue;
+      }
+      t = lv.array() - M.row(i).transpose().array() * inv_reg;
+      const S mx = t.maxCoeff();
+      t = (t - mx).exp();
+      const S rs = t.sum();
+      lu[i] = log_a[i] - mx - std::log(rs);
+      loc.array() += (a[i] / rs) * t;
+    }
+  });
+  acc.sum_into(s);
+}
+
+/// Exact column update lv_j = log b_j - LSE_i(lu_i - M_ij / reg), stabilised by column maxima.
+template <class S>
+void log_exact_column_update(const MatrixCRef<S>& M, S inv_reg, const Vector<S>& lu,
+                             const Vector<S>& log_b, Vector<S>& lv, ColumnAccumulator<S>& acc,
+                             int threads) {
+  const Index m = M.cols();
+  const S ninf = -std::numeric_limits<S>::infinity();
+  Vector<S> cmax(m), csum(m);
+  acc.fill(ninf);
+  for_row_blocks(M.rows(), threads, [&](Index b, Index e, int th) {
+    auto& loc = acc.buf[std::size_t(th)];
+    for (Index i = b; i < e; ++i)
+      if (lu[i] != ninf) loc.array() = loc.array().max(lu[i] - M.row(i).transpose().array() * inv_reg);
+  });
+  acc.max_into(cmax);
+  acc.fill(S(0));
+  for_row_blocks(M.rows(), threads, [&](Index b, Index e, int th) {
+    auto& loc = acc.buf[std::size_t(th)];
+    for (Index i = b; i < e; ++i)
+      if (lu[i] != ninf)
+        loc.array() += ((lu[i] - M.row(i).transpose().array() * inv_reg) - cmax.array()).exp();
+  });
+  acc.sum_into(csum);
+  for (Index j = 0; j < m; ++j)
+    lv[j] = std::isinf(log_b[j]) ? ninf : log_b[j] - (cmax[j] + std::log(csum[j]));
+}
+
+struct PlanSummary {
+  double transport_cost = 0;  // <T, M>
+  double potential_term = 0;  // sum_i r_i log_u_i + sum_j c_j log_v_j (= sum T log T + <T,M>/reg)
+};
+
+/// Forms T = exp(lu_i + lv_j - M_ij / reg) (into *plan when not null) and its summary.
+template <class S>
+PlanSummary form_plan(const MatrixCRef<S>& M, S reg, const Vector<S>& lu, const Vector<S>& lv,
+                      Matrix<S>* plan, int threads) {
+  const Index n = M.rows(), m = M.cols();
+  const S inv_reg = S(1) / reg;
+  const S ninf = -std::numeric_limits<S>::infinity();
+  if (plan) plan->resize(n, m);
+  ColumnAccumulator<S> acc(m, threads);
+  LogRowScratch<S> scratch(m, threads);
+  acc.fill(S(0));
+  std::vector<double> cost(std::size_t(std::max(threads, 1)), 0.0), rowterm(cost.size(), 0.0);
+  for_row_blocks(n, threads, [&](Index b, Index e, int th) {
+    auto& loc = acc.buf[std::size_t(th)];
+    auto& t = scratch.buf[std::size_t(th)];
+    double c = 0, rt = 0;
+    for (Index i = b; i < e; ++i) {
+      if (lu[i] == ninf) {
+        t.setZero();
+      } else {
+        t = (lu[i] + lv.array() - M.row(i).transpose().array() * inv_reg).exp();
+        const double r = double(t.sum());
+        if (r > 0) rt += r * double(lu[i]);
+        c += double((t * M.row(i).transpose().array()).sum());
+        loc.array() += t;
+      }
+      if (plan) plan->row(i) = t.matrix().transpose();
+    }
+    cost[std::size_t(th)] = c;
+    rowterm[std::size_t(th)] = rt;
+  });
+  Vector<S> colsum;
+  acc.sum_into(colsum);
+  PlanSummary s;
+  for (std::size_t t = 0; t < cost.size(); ++t) {
+    s.transport_cost += cost[t];
+    s.potential_term += rowterm[t];
+  }
+  for (Index j = 0; j < m; ++j)
+    if (colsum[j] > 0) s.potential_term += double(colsum[j]) * double(lv[j]);
+  return s;
+}
+
+}  // namespace gwot::detail

@@ -1,0 +1,33 @@
+// Small helpers shared by the test files: reproducible point clouds and distance matrices.
+#pragma once
+
+#include <random>
+
+#include "gwot/types.hpp"
+
+namespace gwot::testing {
+
+/// n points in d dimensions, i.i.d. standard normal, from a fixed seed.
+inline Matrix<double> gaussian_points(Index n, Index d, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> N(0.0, 1.0);
+  Matrix<double> x(n, d);
+  for (Index i = 0; i < n; ++i)
+    for (Index k = 0; k < d; ++k) x(i, k) = N(rng);
+  return x;
+}
+
+/// Squared Euclidean distances between the rows of x and the rows of y.
+inline Matrix<double> sq_distances(const Matrix<double>& x, const Matrix<double>& y) {
+  Matrix<double> D(x.rows(), y.rows());
+  for (Index i = 0; i < x.rows(); ++i)
+    for (Index j = 0; j < y.rows(); ++j) D(i, j) = (x.row(i) - y.row(j)).squaredNorm();
+  return D;
+}
+
+template <class A, class B>
+double max_abs_diff(const A& x, const B& y) {
+  return (x.template cast<double>() - y.template cast<double>()).cwiseAbs().maxCoeff();
+}
+
+}  // namespace gwot::testing
