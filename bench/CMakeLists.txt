@@ -6,4 +6,7 @@ target_link_libraries(bench_sinkhorn PRIVATE gwot::gwot benchmark::benchmark_mai
 add_executable(bench_assignment bench_assignment.cpp)
 target_link_libraries(bench_assignment PRIVATE gwot::gwot benchmark::benchmark_main gwot_build_flags)
 
+add_executable(bench_emd bench_emd.cpp)
+target_link_libraries(bench_emd PRIVATE gwot::gwot benchmark::benchmark_main gwot_build_flags)
+
 add_subdirectory(peers)

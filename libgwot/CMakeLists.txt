@@ -6,6 +6,8 @@ set(GWOT_SOURCES
   src/assignment_jv.cpp
   src/assignment_sap.cpp
   src/assignment_hungarian.cpp
+  src/emd.cpp
+  src/network_simplex.cpp
 )
 
 add_library(gwot ${GWOT_SOURCES})

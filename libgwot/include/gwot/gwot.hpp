@@ -2,6 +2,7 @@
 #pragma once
 
 #include "gwot/assignment.hpp"
+#include "gwot/emd.hpp"
 #include "gwot/error.hpp"
 #include "gwot/sinkhorn.hpp"
 #include "gwot/status.hpp"

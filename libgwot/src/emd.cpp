@@ -1,0 +1,1 @@
+// exact OT front end (in progress)

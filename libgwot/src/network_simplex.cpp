@@ -1,0 +1,1 @@
+// network simplex (in progress)
