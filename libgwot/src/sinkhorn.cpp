@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "sinkhorn_internal.hpp"
 #include "sinkhorn_kernels.hpp"
 #include "validate.hpp"
 
@@ -281,7 +282,29 @@ SinkhornResult<S> solve(const char* fn, VectorCRef<S> a_in, VectorCRef<S> b_in, 
   if (ws.log_v.size() != 0)
     detail::require_size(fn, "warm_start.log_v", ws.log_v.size(), m, "the number of columns of M");
 
-  const double mmin = double(M.minCoeff()), mmax = double(M.maxCoeff());
+  return detail::sinkhorn_unchecked<S>(a, b, sa, M, reg, opt, ws.log_u.size() ? &ws.log_u : nullptr);
+}
+
+}  // namespace
+
+namespace detail {
+
+template <class S>
+SinkhornResult<S> sinkhorn_unchecked(const S* a, const S* b, double sa, MatrixCRef<S> M, S reg,
+                                     const SinkhornOptions& opt, const Vector<S>* warm) {
+  const Index n = M.rows(), m = M.cols();
+  // Extremes over the finite entries: internal callers (proximal GW) pass +inf for pairs
+  // whose kernel is exactly zero.
+  double mmin = INFINITY, mmax = -INFINITY;
+  for (Index i = 0; i < n; ++i)
+    for (Index j = 0; j < m; ++j) {
+      const double x = double(M(i, j));
+      if (std::isfinite(x)) {
+        mmin = std::min(mmin, x);
+        mmax = std::max(mmax, x);
+      }
+    }
+  if (!(mmin <= mmax)) mmin = mmax = 0;
   Problem<S> P{a, b, M, n, m, sa, mmin, mmax, opt, choose_threads<S>(opt, n, m)};
   const double range = (mmax - mmin) / double(reg);
   const double kernel_limit =
@@ -294,11 +317,10 @@ SinkhornResult<S> solve(const char* fn, VectorCRef<S> a_in, VectorCRef<S> b_in, 
     else method = SinkhornMethod::Log;
   }
 
-  const Vector<S>* warm = ws.log_u.size() ? &ws.log_u : nullptr;
-  Vector<S> lu0 = warm ? ws.log_u : Vector<S>(Vector<S>::Zero(n));
+  Vector<S> lu0 = warm ? *warm : Vector<S>(Vector<S>::Zero(n));
   SinkhornResult<S> res;
   RunState<S> st;
-  Matrix<S> K;  // kernel mode: becomes the plan
+  Matrix<S> K;  // kernel mode: exp(-(M - min M) / reg)
   std::string note;
   if (method == SinkhornMethod::Kernel) {
     st = run_kernel(P, reg, warm, opt.max_iter, opt.tol, K);
@@ -343,7 +365,14 @@ SinkhornResult<S> solve(const char* fn, VectorCRef<S> a_in, VectorCRef<S> b_in, 
   return res;
 }
 
-}  // namespace
+template SinkhornResult<double> sinkhorn_unchecked<double>(const double*, const double*, double,
+                                                           MatrixCRef<double>, double,
+                                                           const SinkhornOptions&, const Vector<double>*);
+template SinkhornResult<float> sinkhorn_unchecked<float>(const float*, const float*, double,
+                                                         MatrixCRef<float>, float,
+                                                         const SinkhornOptions&, const Vector<float>*);
+
+}  // namespace detail
 
 SinkhornResult<double> sinkhorn(VectorCRef<double> a, VectorCRef<double> b, MatrixCRef<double> M,
                                 double reg, const SinkhornOptions& options,

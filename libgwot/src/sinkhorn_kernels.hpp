@@ -199,6 +199,7 @@ PlanSummary form_plan(const MatrixCRef<S>& M, S reg, const Vector<S>& lu, const 
   const Index n = M.rows(), m = M.cols();
   const S inv_reg = S(1) / reg;
   const S ninf = -std::numeric_limits<S>::infinity();
+  const S lo = std::log(std::numeric_limits<S>::min());
   if (plan) plan->resize(n, m);
   ColumnAccumulator<S> acc(m, threads);
   LogRowScratch<S> scratch(m, threads);
@@ -212,7 +213,10 @@ PlanSummary form_plan(const MatrixCRef<S>& M, S reg, const Vector<S>& lu, const 
       if (lu[i] == ninf) {
         t.setZero();
       } else {
-        t = (lu[i] + lv.array() - M.row(i).transpose().array() * inv_reg).exp();
+        t = lu[i] + lv.array() - M.row(i).transpose().array() * inv_reg;
+        // Exact zeros where the true entry underflows (Eigen's exp clamps its argument), so
+        // +inf costs give exactly zero mass and a proximal step keeps the support.
+        t = (t < lo).select(S(0), t.exp());
         const double r = double(t.sum());
         if (r > 0) rt += r * double(lu[i]);
         c += double((t * M.row(i).transpose().array()).sum());

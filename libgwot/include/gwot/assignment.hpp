@@ -61,7 +61,8 @@ struct AssignmentResult {
   IndexVector<double> row_to_col;
   /// Row matched to each column, -1 for a column left unmatched (only when nc > nr).
   IndexVector<double> col_to_row;
-  /// Sum of the matched entries of the original matrix.
+  /// Sum of the matched entries of the original matrix (+inf, or -inf when maximising, for an
+  /// infeasible problem; u and v are then empty and both maps all -1).
   double cost = 0.0;
   /// Dual potentials: u (rows) and v (columns) with u_i + v_j <= C_ij for every allowed pair
   /// and equality on matched pairs (for maximize: u_i + v_j >= C_ij); the potentials of the
