@@ -2,3 +2,4 @@
 # (find_package(gwot)); here they are also built in-tree against the gwot::gwot target.
 add_subdirectory(sinkhorn_point_clouds)
 add_subdirectory(assignment)
+add_subdirectory(graph_matching)

@@ -8,6 +8,12 @@ set(GWOT_SOURCES
   src/assignment_hungarian.cpp
   src/emd.cpp
   src/network_simplex.cpp
+  src/gromov_helpers.cpp
+  src/gromov_cg.cpp
+  src/gromov_entropic.cpp
+  src/graph_io.cpp
+  src/graph_generators.cpp
+  src/graph_matching.cpp
 )
 
 add_library(gwot ${GWOT_SOURCES})
@@ -18,7 +24,7 @@ target_include_directories(gwot PUBLIC
 target_compile_features(gwot PUBLIC cxx_std_20)
 target_link_libraries(gwot
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE $<BUILD_INTERFACE:gwot_build_flags>)
+  PRIVATE $<BUILD_INTERFACE:gwot_build_flags> SuiteSparse::cholmod)
 set_target_properties(gwot PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   POSITION_INDEPENDENT_CODE ON)

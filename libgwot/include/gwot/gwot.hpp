@@ -3,6 +3,7 @@
 
 #include "gwot/assignment.hpp"
 #include "gwot/emd.hpp"
+#include "gwot/gromov.hpp"
 #include "gwot/error.hpp"
 #include "gwot/sinkhorn.hpp"
 #include "gwot/status.hpp"

@@ -1,0 +1,251 @@
+// Gromov-Wasserstein (GW) optimal transport between two metric-measure spaces or graphs.
+//
+// Problem: given structure matrices C1 (n x n), C2 (m x m) and node weights p (n), q (m), find
+//     T* = argmin_{T in Pi(p, q)}  GW(T) = sum_{i,j,k,l} L(C1_ik, C2_jl) T_ij T_kl.
+// GW(T*) is the squared-loss *discrepancy* POT reports; the GW distance of Memoli (2011) is
+// gw_distance(value) = 0.5 * sqrt(value) for the square loss.
+//
+// Losses L(a, b) = f1(a) + f2(b) - h1(a) h2(b) use the tensor-product decomposition of
+// G. Peyre, M. Cuturi, J. Solomon, "Gromov-Wasserstein averaging of kernel and distance
+// matrices", ICML 2016, Prop. 1:  L (x) T = constC - h1(C1) T h2(C2)^T  with
+// constC = f1(C1) p 1^T + 1 q^T f2(C2)^T, so each evaluation costs two matrix products
+// (O(n^2 m + n m^2)) and no n^2 m^2 tensor is ever formed.
+//   Square: f1 = a^2, f2 = b^2, h1 = a, h2 = 2b.      KL: f1 = a log a - a, f2 = b, h1 = a,
+//   h2 = log b (1e-15 added inside the logs, as POT).
+// Asymmetric C1 or C2 (directed graphs) use the symmetrised gradient
+// (grad(C1, C2) + grad(C1^T, C2^T)) / 2, POT 0.9 semantics.
+//
+// Solvers
+//  * gromov_wasserstein: exact (unregularised) GW by conditional gradient (Frank-Wolfe):
+//    linearise, solve an exact OT problem (network simplex, warm-started from the previous
+//    basis), closed-form quadratic line search (POT's gromov_wasserstein; Vayer et al. 2019).
+//    Each iteration costs one dense matrix product: the product h1 G h2^T is updated
+//    incrementally from the sparse OT vertex.
+//  * entropic_gromov_wasserstein, solver PGD: projected (mirror) gradient with a Sinkhorn
+//    projection, T <- Sinkhorn(p, q, grad GW(T), epsilon) (Peyre et al. 2016; POT 'PGD').
+//  * entropic_gromov_wasserstein, solver PPA: proximal point with a KL proximal term,
+//    T <- argmin <grad GW(T_k), T> + epsilon KL(T | T_k), i.e. Sinkhorn on the kernel
+//    exp(-grad / epsilon) (.) T_k (H. Xu, D. Luo, H. Zha, L. Carin, "Gromov-Wasserstein
+//    learning for graph matching and node embedding", ICML 2019; POT 'PPA').
+//    Convention: POT feeds grad = 2 L (x) T to the prox step with weight epsilon; the
+//    GWL / S-GWL / SPD code feeds L (x) T with weight beta. They coincide for
+//    epsilon = 2 beta: use epsilon_from_gwl_beta(beta).
+//  * fused variants: objective (1 - alpha) <M, T> + alpha GW(T) (Vayer et al. 2019).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/SparseCore>
+
+#include "gwot/emd.hpp"
+#include "gwot/sinkhorn.hpp"
+#include "gwot/status.hpp"
+#include "gwot/types.hpp"
+
+namespace gwot {
+
+enum class GWLoss { Square, KL };
+
+/// Whether C1 and C2 are symmetric. Auto tests both with |C - C^T| <= 1e-10 (POT's test).
+enum class Symmetry { Auto, Symmetric, Asymmetric };
+
+/// Row-major sparse structure matrix (CSR), e.g. a graph adjacency matrix.
+template <class Scalar>
+using SparseMatrix = Eigen::SparseMatrix<Scalar, Eigen::RowMajor, Index>;
+
+struct GromovOptions {
+  GWLoss loss = GWLoss::Square;
+  Symmetry symmetry = Symmetry::Auto;
+  /// Maximum number of conditional-gradient iterations (POT >= 0.9: 10000; POT 0.8.2: 200).
+  int max_iter = 10000;
+  /// Stop when the relative or the absolute change of the objective is at most these (POT
+  /// tol_rel, tol_abs).
+  double tol_rel = 1e-9;
+  double tol_abs = 1e-9;
+  /// Options of the exact OT sub-problems (POT numItermaxEmd = 100000).
+  EmdOptions emd = {};
+  /// Reuse the network-simplex basis between iterations (same result, fewer pivots).
+  bool warm_start_emd = true;
+  /// Relative tolerance on |sum p - sum q| and of the start plan's marginals.
+  double mass_tol = 1e-6;
+  /// Record the objective after every iteration in the result's history.
+  bool record_history = true;
+
+  bool is_valid(std::string* why = nullptr) const;
+  void validate() const;
+};
+
+enum class EntropicSolver { PGD, PPA };
+
+struct EntropicGromovOptions {
+  GWLoss loss = GWLoss::Square;
+  Symmetry symmetry = Symmetry::Auto;
+  EntropicSolver solver = EntropicSolver::PGD;
+  /// Outer iterations (POT max_iter = 1000) and the stopping rule: every check_every outer
+  /// iterations, stop when ||T - T_prev||_F <= tol (POT: every 10, tol 1e-9).
+  int max_iter = 1000;
+  double tol = 1e-9;
+  int check_every = 10;
+  /// Alternative stopping rule of the GWL / S-GWL code: stop when
+  /// ||T - T_prev||_1 / ||T_prev||_1 < relative_l1_tol, checked every iteration (0 = off).
+  double relative_l1_tol = 0.0;
+  /// Inner Sinkhorn solver. Defaults are POT's (1000 iterations, tol 1e-9, checked every 10);
+  /// for PPA, POT and Xu et al. suggest inner max_iter = 1. method Auto picks the log domain
+  /// when epsilon is small against the cost range.
+  SinkhornOptions sinkhorn = {};
+  /// Keep the Sinkhorn dual (log-scalings) from one outer iteration to the next (POT
+  /// warmstart; the GWL code always does this for PPA). Changes the inner iterates only, not
+  /// the fixed points.
+  bool warm_start_duals = true;
+  double mass_tol = 1e-6;
+  bool record_history = true;
+
+  bool is_valid(std::string* why = nullptr) const;
+  void validate() const;
+};
+
+/// POT's PPA epsilon equivalent to the beta of the GWL / S-GWL / SPD code.
+constexpr double epsilon_from_gwl_beta(double beta) noexcept { return 2.0 * beta; }
+
+template <class Scalar>
+struct GromovResult {
+  Status status = Status::MaxIterations;
+  int iterations = 0;
+  Matrix<Scalar> plan;
+  /// GW(T) = <L (x) T, T> (no entropy term): POT's log['gw_dist']. For fused problems this is
+  /// the fused objective (1 - alpha) <M, T> + alpha GW(T); gw_part and linear_part split it.
+  double value = 0.0;
+  double gw_part = 0.0;
+  double linear_part = 0.0;
+  /// Objective after each iteration (CG: the value; entropic: GW(T) at each check).
+  std::vector<double> history;
+  /// Duals of the last linear sub-problem (CG: exact OT duals of the linearised cost;
+  /// entropic: Sinkhorn potentials f, g of the last projection). Their centred versions are
+  /// the gradients of the value with respect to p and q (POT).
+  Vector<Scalar> u, v;
+  /// Last stopping quantity (CG: relative change of the objective; entropic: ||dT||_F).
+  double final_error = 0.0;
+  /// Inner iterations summed over the run (Sinkhorn iterations or simplex pivots).
+  long long inner_iterations = 0;
+  std::string message;
+
+  bool converged() const noexcept { return status == Status::Converged; }
+};
+
+/// Squared-loss discrepancy -> the GW distance of Memoli (0.5 sqrt(value)); as POT advises.
+double gw_distance(double value);
+
+// --- exact GW (conditional gradient) -------------------------------------------------------
+/// Empty p or q means uniform; G0 empty means p q^T, otherwise it must be in Pi(p, q).
+GromovResult<double> gromov_wasserstein(MatrixCRef<double> C1, MatrixCRef<double> C2,
+                                        VectorCRef<double> p, VectorCRef<double> q,
+                                        const GromovOptions& options = {},
+                                        MatrixCRef<double> G0 = Matrix<double>());
+GromovResult<float> gromov_wasserstein(MatrixCRef<float> C1, MatrixCRef<float> C2,
+                                       VectorCRef<float> p, VectorCRef<float> q,
+                                       const GromovOptions& options = {},
+                                       MatrixCRef<float> G0 = Matrix<float>());
+
+GromovResult<double> fused_gromov_wasserstein(MatrixCRef<double> M, MatrixCRef<double> C1,
+                                              MatrixCRef<double> C2, VectorCRef<double> p,
+                                              VectorCRef<double> q, double alpha = 0.5,
+                                              const GromovOptions& options = {},
+                                              MatrixCRef<double> G0 = Matrix<double>());
+GromovResult<float> fused_gromov_wasserstein(MatrixCRef<float> M, MatrixCRef<float> C1,
+                                             MatrixCRef<float> C2, VectorCRef<float> p,
+                                             VectorCRef<float> q, double alpha = 0.5,
+                                             const GromovOptions& options = {},
+                                             MatrixCRef<float> G0 = Matrix<float>());
+
+// --- entropic / proximal GW ----------------------------------------------------------------
+/// G0 empty means p q^T; it need not satisfy the marginals (POT).
+GromovResult<double> entropic_gromov_wasserstein(MatrixCRef<double> C1, MatrixCRef<double> C2,
+                                                 VectorCRef<double> p, VectorCRef<double> q,
+                                                 double epsilon,
+                                                 const EntropicGromovOptions& options = {},
+                                                 MatrixCRef<double> G0 = Matrix<double>());
+GromovResult<float> entropic_gromov_wasserstein(MatrixCRef<float> C1, MatrixCRef<float> C2,
+                                                VectorCRef<float> p, VectorCRef<float> q,
+                                                double epsilon,
+                                                const EntropicGromovOptions& options = {},
+                                                MatrixCRef<float> G0 = Matrix<float>());
+
+GromovResult<double> entropic_fused_gromov_wasserstein(
+    MatrixCRef<double> M, MatrixCRef<double> C1, MatrixCRef<double> C2, VectorCRef<double> p,
+    VectorCRef<double> q, double epsilon, double alpha = 0.5,
+    const EntropicGromovOptions& options = {}, MatrixCRef<double> G0 = Matrix<double>());
+GromovResult<float> entropic_fused_gromov_wasserstein(
+    MatrixCRef<float> M, MatrixCRef<float> C1, MatrixCRef<float> C2, VectorCRef<float> p,
+    VectorCRef<float> q, double epsilon, double alpha = 0.5,
+    const EntropicGromovOptions& options = {}, MatrixCRef<float> G0 = Matrix<float>());
+
+// --- sparse structure matrices (square loss) -----------------------------------------------
+/// The same solvers with sparse C1, C2 (e.g. graph adjacency matrices): the products
+/// C1 T C2^T are sparse-times-dense and the memory is linear in the edges plus the plan.
+/// Square loss only (the KL loss needs log C2, which is dense). An empty M means no linear term.
+GromovResult<double> entropic_gromov_wasserstein(const SparseMatrix<double>& C1,
+                                                 const SparseMatrix<double>& C2,
+                                                 VectorCRef<double> p, VectorCRef<double> q,
+                                                 double epsilon,
+                                                 const EntropicGromovOptions& options = {},
+                                                 MatrixCRef<double> G0 = Matrix<double>());
+GromovResult<float> entropic_gromov_wasserstein(const SparseMatrix<float>& C1,
+                                                const SparseMatrix<float>& C2,
+                                                VectorCRef<float> p, VectorCRef<float> q,
+                                                double epsilon,
+                                                const EntropicGromovOptions& options = {},
+                                                MatrixCRef<float> G0 = Matrix<float>());
+GromovResult<double> entropic_fused_gromov_wasserstein(
+    MatrixCRef<double> M, const SparseMatrix<double>& C1, const SparseMatrix<double>& C2,
+    VectorCRef<double> p, VectorCRef<double> q, double epsilon, double alpha = 0.5,
+    const EntropicGromovOptions& options = {}, MatrixCRef<double> G0 = Matrix<double>());
+GromovResult<float> entropic_fused_gromov_wasserstein(
+    MatrixCRef<float> M, const SparseMatrix<float>& C1, const SparseMatrix<float>& C2,
+    VectorCRef<float> p, VectorCRef<float> q, double epsilon, double alpha = 0.5,
+    const EntropicGromovOptions& options = {}, MatrixCRef<float> G0 = Matrix<float>());
+GromovResult<double> gromov_wasserstein(const SparseMatrix<double>& C1,
+                                        const SparseMatrix<double>& C2, VectorCRef<double> p,
+                                        VectorCRef<double> q, const GromovOptions& options = {},
+                                        MatrixCRef<double> G0 = Matrix<double>());
+GromovResult<float> gromov_wasserstein(const SparseMatrix<float>& C1,
+                                       const SparseMatrix<float>& C2, VectorCRef<float> p,
+                                       VectorCRef<float> q, const GromovOptions& options = {},
+                                       MatrixCRef<float> G0 = Matrix<float>());
+
+// --- helpers (POT's tensor_product / gwloss) and gradients --------------------------------
+/// L (x) T = constC - h1(C1) T h2(C2)^T for the given loss (n x m). Empty p, q: uniform.
+Matrix<double> gw_tensor_product(MatrixCRef<double> C1, MatrixCRef<double> C2,
+                                 VectorCRef<double> p, VectorCRef<double> q,
+                                 MatrixCRef<double> T, GWLoss loss = GWLoss::Square);
+Matrix<float> gw_tensor_product(MatrixCRef<float> C1, MatrixCRef<float> C2, VectorCRef<float> p,
+                                VectorCRef<float> q, MatrixCRef<float> T,
+                                GWLoss loss = GWLoss::Square);
+/// GW(T) = <L (x) T, T>.
+double gw_loss(MatrixCRef<double> C1, MatrixCRef<double> C2, VectorCRef<double> p,
+               VectorCRef<double> q, MatrixCRef<double> T, GWLoss loss = GWLoss::Square);
+double gw_loss(MatrixCRef<float> C1, MatrixCRef<float> C2, VectorCRef<float> p,
+               VectorCRef<float> q, MatrixCRef<float> T, GWLoss loss = GWLoss::Square);
+
+/// Gradients of the GW value at a solution (POT's gromov_wasserstein2 gradients):
+///   square: dC1 = 2 C1 (.) p p^T - 2 T C2 T^T,  dC2 = 2 C2 (.) q q^T - 2 T^T C1 T;
+///   KL:     dC1 = log(C1) (.) p p^T - T log(C2) T^T,  dC2 = q q^T - (T^T C1 T) (./) C2;
+///   dp = u - mean(u), dq = v - mean(v) from the duals of the result.
+template <class Scalar>
+struct GromovGradients {
+  Matrix<Scalar> dC1, dC2;
+  Vector<Scalar> dp, dq;
+};
+GromovGradients<double> gromov_gradients(MatrixCRef<double> C1, MatrixCRef<double> C2,
+                                         VectorCRef<double> p, VectorCRef<double> q,
+                                         const GromovResult<double>& result,
+                                         GWLoss loss = GWLoss::Square);
+GromovGradients<float> gromov_gradients(MatrixCRef<float> C1, MatrixCRef<float> C2,
+                                        VectorCRef<float> p, VectorCRef<float> q,
+                                        const GromovResult<float>& result,
+                                        GWLoss loss = GWLoss::Square);
+
+std::string_view to_string(GWLoss loss) noexcept;
+std::string_view to_string(EntropicSolver solver) noexcept;
+
+}  // namespace gwot

@@ -1,0 +1,1 @@
+// gromov_cg (in progress)

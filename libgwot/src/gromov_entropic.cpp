@@ -1,0 +1,1 @@
+// gromov_entropic (in progress)

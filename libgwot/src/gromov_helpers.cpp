@@ -1,0 +1,1 @@
+// gromov_helpers (in progress)
