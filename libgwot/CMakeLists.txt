@@ -14,6 +14,8 @@ set(GWOT_SOURCES
   src/graph_io.cpp
   src/graph_generators.cpp
   src/graph_matching.cpp
+  src/batched.cpp
+  src/graph_set.cpp
 )
 
 add_library(gwot ${GWOT_SOURCES})

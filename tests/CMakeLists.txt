@@ -8,6 +8,7 @@ add_executable(gwot_tests
   test_emd.cpp
   test_gromov.cpp
   test_graph.cpp
+  test_batched.cpp
 )
 target_link_libraries(gwot_tests PRIVATE gwot::gwot doctest::doctest gwot_build_flags)
 add_test(NAME gwot_tests COMMAND gwot_tests)
@@ -15,3 +16,19 @@ add_test(NAME gwot_tests COMMAND gwot_tests)
 # Where the yeast PPI benchmark data lives (tests that need it skip with a message when absent).
 set(GWOT_PPI_DIR "${PROJECT_SOURCE_DIR}/../shared/data/ppi" CACHE PATH "Directory of the yeast PPI .mtx files")
 target_compile_definitions(gwot_tests PRIVATE GWOT_PPI_DIR="${GWOT_PPI_DIR}")
+
+# Python bindings (libgwot/python): the pytest suite tests/python, run by the interpreter the
+# module was built for, with PYTHONPATH at the module's build directory. The module target is
+# created after this directory is processed (top-level order), hence the deferred call.
+function(gwot_add_python_bindings_test)
+  if(TARGET gwot_python)
+    get_target_property(_gwot_py_exe gwot_python GWOT_PYTHON_EXECUTABLE)
+    get_target_property(_gwot_py_path gwot_python GWOT_PYTHONPATH)
+    add_test(NAME python_bindings
+      COMMAND ${_gwot_py_exe} -m pytest -q -p no:cacheprovider tests/python
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python_bindings PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${_gwot_py_path};PYTHONDONTWRITEBYTECODE=1" TIMEOUT 300)
+  endif()
+endfunction()
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL gwot_add_python_bindings_test)

@@ -2,8 +2,11 @@
 #pragma once
 
 #include "gwot/assignment.hpp"
+#include "gwot/batched.hpp"
 #include "gwot/emd.hpp"
 #include "gwot/gromov.hpp"
+#include "gwot/graph_set.hpp"
+#include "gwot/graph.hpp"
 #include "gwot/error.hpp"
 #include "gwot/sinkhorn.hpp"
 #include "gwot/status.hpp"

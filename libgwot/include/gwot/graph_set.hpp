@@ -1,0 +1,94 @@
+// Discrepancy between empirical distributions of graphs (SPD paper, Definition 4.2, Eq. 3-5).
+//
+// Given one set of T graphs {G_t} and K sets of B_k >= T graphs {G^k_b}, the discrepancy to
+// set k is the optimally matched sum
+//     S_k = min_rho  sum_t GW(G_t, G^k_rho(t))          (rho injective: T -> B_k)
+// computed from the T x B_k matrix of pairwise GW values (batched solver) and a rectangular
+// linear assignment. The nearest set is k* = argmin_k S_k and the per-graph costs under its
+// matching, c_t = GW(G_t, G^k*_rho(t)), are SPD's pseudo-rewards. The API is generic: it
+// compares any two empirical distributions of small graphs.
+//
+// Ablations of the paper: identity matching (rho(t) = t), matching computed on a
+// reduced-accuracy solver, sparse return (the whole S_k* on the last graph), root instead of
+// squared GW values.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gwot/batched.hpp"
+
+namespace gwot {
+
+enum class GraphSetValue {
+  Squared,  ///< the squared-loss GW value (what the reference code uses)
+  Root,     ///< its square root
+};
+
+struct GraphSetOptions {
+  /// Solver of the pairwise GW values (defaults: the SPD reference parameters).
+  BatchedGWOptions gw = {};
+  /// Optimal matching rho by rectangular assignment (true) or the identity rho(t) = t (false).
+  bool optimal_matching = true;
+  /// When set, the matching is computed on the values of this solver (e.g. 25 instead of 100
+  /// outer iterations: the paper's "sub-optimal matching"); the costs reported come from gw.
+  std::optional<BatchedGWOptions> matching_gw;
+  /// Put the whole S_k* on the last graph and 0 elsewhere (paper's sparse-return ablation).
+  bool sparse_return = false;
+  GraphSetValue value = GraphSetValue::Squared;
+
+  bool is_valid(std::string* why = nullptr) const;
+  void validate() const;
+};
+
+template <class Scalar>
+struct GraphSetResult {
+  std::vector<Matrix<Scalar>> costs;          ///< K matrices of size T x B_k
+  std::vector<IndexVector<Scalar>> matching;  ///< rho_k: for each t, the matched b
+  Vector<double> matched_sum;                 ///< S_k under the chosen matching
+  Index nearest = -1;                         ///< k*
+  double discrepancy = 0;                     ///< S_k*
+  /// min_k S_k under the optimal matching, whatever the matching option (the value the
+  /// reference code logs as d_sp).
+  double optimal_discrepancy = 0;
+  Vector<Scalar> per_graph;                   ///< T per-graph costs (pseudo-rewards)
+  Index problems = 0;                         ///< GW problems solved
+  double flops = 0;
+  std::string message;
+};
+
+/// Throws gwot::invalid_argument when a set has fewer graphs than `current`, sizes differ
+/// within a side, K = 0, T = 0, or options are invalid.
+GraphSetResult<double> graph_set_discrepancy(const GraphBatch<double>& current,
+                                             const std::vector<GraphBatch<double>>& others,
+                                             const GraphSetOptions& options = {});
+GraphSetResult<float> graph_set_discrepancy(const GraphBatch<float>& current,
+                                            const std::vector<GraphBatch<float>>& others,
+                                            const GraphSetOptions& options = {});
+
+/// The d_sp evaluation metric of the SPD reference (reference-implementation.md section 4):
+/// for each set z, `repeats` times, sample `subset` graphs of z and `subset` of every other
+/// set uniformly without replacement and take min_{k != z} S_k (optimal matching); average.
+struct DspMetricOptions {
+  Index subset = 0;   ///< graphs sampled per set (0 = smallest set size / 100, at least 1)
+  int repeats = 150;
+  std::uint64_t seed = 0;
+  GraphSetOptions set = {};
+
+  bool is_valid(std::string* why = nullptr) const;
+  void validate() const;
+};
+
+struct DspMetricResult {
+  Vector<double> per_set_mean;  ///< mean over repeats for each set z
+  Vector<double> per_set_std;
+  double mean = 0;              ///< mean over sets (the reference's gwd_score)
+  Index subset = 0;
+};
+
+DspMetricResult dsp_metric(const std::vector<GraphBatch<double>>& sets, const DspMetricOptions& options = {});
+DspMetricResult dsp_metric(const std::vector<GraphBatch<float>>& sets, const DspMetricOptions& options = {});
+
+}  // namespace gwot

@@ -1,0 +1,470 @@
+// Batched proximal / entropic GW for many small graphs (see gwot/batched.hpp).
+//
+// A block holds W problems; every matrix entry is an Eigen fixed-size array of W lanes, so each
+// arithmetic statement below is one SIMD instruction (or two) acting on W problems.
+#include "gwot/batched.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+#include "validate.hpp"
+
+namespace gwot {
+
+bool BatchedGWOptions::is_valid(std::string* why) const {
+  auto fail = [&](const char* msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  if (!(beta > 0) || !std::isfinite(beta)) return fail("beta must be finite and > 0");
+  if (outer_iter < 1) return fail("outer_iter must be >= 1");
+  if (inner_iter < 1) return fail("inner_iter must be >= 1");
+  if (!(outer_tol >= 0) || !std::isfinite(outer_tol)) return fail("outer_tol must be finite and >= 0");
+  if (!(inner_tol >= 0) || !std::isfinite(inner_tol)) return fail("inner_tol must be finite and >= 0");
+  if (num_threads < 0) return fail("num_threads must be >= 0 (0 = OpenMP default)");
+  if (parallel_min_problems < 0) return fail("parallel_min_problems must be >= 0");
+  return true;
+}
+
+void BatchedGWOptions::validate() const {
+  std::string why;
+  if (!is_valid(&why)) detail::throw_invalid("BatchedGWOptions", why);
+}
+
+namespace {
+
+template <class S>
+constexpr int lanes_for() {
+  return sizeof(S) == 8 ? 8 : 16;
+}
+
+template <class S>
+struct Block {
+  static constexpr int W = lanes_for<S>();
+  using Lane = Eigen::Array<S, W, 1>;
+  Index n = 0, m = 0;
+  std::vector<Lane> Cs, Ct, T, K, X, L, a, b, cs, ct;
+  Lane outer_active, inner_active, valid, bad, err;
+  Eigen::Array<int, W, 1> outer_count;
+
+  void resize(Index n_, Index m_) {
+    n = n_;
+    m = m_;
+    Cs.resize(std::size_t(n * n));
+    Ct.resize(std::size_t(m * m));
+    for (auto* v : {&T, &K, &X, &L}) v->resize(std::size_t(n * m));
+    a.resize(std::size_t(n));
+    cs.resize(std::size_t(n));
+    b.resize(std::size_t(m));
+    ct.resize(std::size_t(m));
+  }
+};
+
+template <class S>
+struct Problems {
+  const GraphBatch<S>* src;
+  const GraphBatch<S>* tgt;
+  const std::vector<std::pair<Index, Index>>* pairs;  // null: all pairs
+  Index count;
+  std::pair<Index, Index> at(Index i) const {
+    if (pairs) return (*pairs)[std::size_t(i)];
+    return {i / tgt->count, i % tgt->count};
+  }
+};
+
+// Loads problems [first, first + W) (padding with the first one, marked invalid).
+template <class S>
+void load(Block<S>& B, const Problems<S>& P, Index first) {
+  constexpr int W = Block<S>::W;
+  const Index n = B.n, m = B.m;
+  for (int l = 0; l < W; ++l) {
+    const Index i = first + l < P.count ? first + l : first;
+    B.valid[l] = first + l < P.count ? S(1) : S(0);
+    const auto [s, t] = P.at(i);
+    const S* cs = P.src->graph(s);
+    const S* ct = P.tgt->graph(t);
+    for (Index k = 0; k < n * n; ++k) B.Cs[std::size_t(k)][l] = cs[k];
+    for (Index k = 0; k < m * m; ++k) B.Ct[std::size_t(k)][l] = ct[k];
+  }
+  const S inv_n = S(1) / S(n), inv_m = S(1) / S(m);
+  for (Index i = 0; i < n; ++i) {
+    B.cs[std::size_t(i)].setZero();
+    for (Index k = 0; k < n; ++k) B.cs[std::size_t(i)] += B.Cs[std::size_t(i * n + k)].square();
+    B.cs[std::size_t(i)] *= inv_n;
+  }
+  for (Index j = 0; j < m; ++j) {
+    B.ct[std::size_t(j)].setZero();
+    for (Index k = 0; k < m; ++k) B.ct[std::size_t(j)] += B.Ct[std::size_t(j * m + k)].square();
+    B.ct[std::size_t(j)] *= inv_m;
+  }
+  for (auto& t : B.T) t.setConstant(inv_n * inv_m);
+  B.outer_active = B.valid;
+  B.bad.setZero();
+  B.outer_count.setZero();
+}
+
+// L = cs 1^T + 1 ct^T - 2 Cs T Ct^T
+template <class S>
+void node_cost(Block<S>& B) {
+  const Index n = B.n, m = B.m;
+  for (Index i = 0; i < n; ++i)
+    for (Index l = 0; l < m; ++l) {
+      auto& x = B.X[std::size_t(i * m + l)];
+      x = B.Cs[std::size_t(i * n)] * B.T[std::size_t(l)];
+      for (Index k = 1; k < n; ++k) x += B.Cs[std::size_t(i * n + k)] * B.T[std::size_t(k * m + l)];
+    }
+  for (Index i = 0; i < n; ++i)
+    for (Index j = 0; j < m; ++j) {
+      typename Block<S>::Lane y = B.X[std::size_t(i * m)] * B.Ct[std::size_t(j * m)];
+      for (Index l = 1; l < m; ++l) y += B.X[std::size_t(i * m + l)] * B.Ct[std::size_t(j * m + l)];
+      B.L[std::size_t(i * m + j)] = B.cs[std::size_t(i)] + B.ct[std::size_t(j)] - S(2) * y;
+    }
+}
+
+template <class S>
+void kernel(Block<S>& B, const BatchedGWOptions& o) {
+  const Index n = B.n, m = B.m;
+  const S inv_beta = S(1) / S(o.beta);
+  const bool prox = o.solver == BatchedSolver::Proximal;
+  for (Index i = 0; i < n; ++i) {
+    typename Block<S>::Lane shift;
+    if (o.numerics == BatchedNumerics::Safe) {
+      shift = B.L[std::size_t(i * m)];
+      for (Index j = 1; j < m; ++j) shift = shift.min(B.L[std::size_t(i * m + j)]);
+    } else {
+      shift.setZero();
+    }
+    for (Index j = 0; j < m; ++j) {
+      const std::size_t k = std::size_t(i * m + j);
+      B.K[k] = ((shift - B.L[k]) * inv_beta).exp();
+      if (prox) B.K[k] *= B.T[k];
+    }
+  }
+}
+
+// One Sinkhorn sweep for the lanes in `active`; returns nothing, fills B.err (relative L1
+// change of a) and flags non-finite lanes in B.bad.
+template <class S>
+void sweep(Block<S>& B, const typename Block<S>::Lane& active, bool reference) {
+  using Lane = typename Block<S>::Lane;
+  const Index n = B.n, m = B.m;
+  const S p = S(1) / S(n), q = S(1) / S(m);
+  const S guard = reference ? S(1e-10) : S(0);
+  for (Index j = 0; j < m; ++j) {
+    Lane s = B.K[std::size_t(j)] * B.a[0];
+    for (Index i = 1; i < n; ++i) s += B.K[std::size_t(i * m + j)] * B.a[std::size_t(i)];
+    B.b[std::size_t(j)] = (active > S(0)).select(q / (s + guard), B.b[std::size_t(j)]);
+  }
+  Lane num = Lane::Zero(), den = Lane::Zero();
+  for (Index i = 0; i < n; ++i) {
+    Lane s = B.K[std::size_t(i * m)] * B.b[0];
+    for (Index j = 1; j < m; ++j) s += B.K[std::size_t(i * m + j)] * B.b[std::size_t(j)];
+    const Lane a_new = p / (s + guard);
+    num += (a_new - B.a[std::size_t(i)]).abs();
+    den += B.a[std::size_t(i)].abs();
+    B.a[std::size_t(i)] = (active > S(0)).select(a_new, B.a[std::size_t(i)]);
+  }
+  B.err = num / (den + S(1e-10));
+  if (!reference) {
+    Lane finite = Lane::Ones();
+    for (Index i = 0; i < n; ++i) finite *= B.a[std::size_t(i)].isFinite().template cast<S>();
+    for (Index j = 0; j < m; ++j) finite *= B.b[std::size_t(j)].isFinite().template cast<S>();
+    B.bad = B.bad.max(active * (S(1) - finite));
+  }
+}
+
+// T = diag(a) K diag(b) for the lanes in `active`; returns the relative L1 change in B.err.
+template <class S>
+void update_plan(Block<S>& B, const typename Block<S>::Lane& active) {
+  using Lane = typename Block<S>::Lane;
+  const Index n = B.n, m = B.m;
+  Lane num = Lane::Zero(), den = Lane::Zero();
+  for (Index i = 0; i < n; ++i)
+    for (Index j = 0; j < m; ++j) {
+      const std::size_t k = std::size_t(i * m + j);
+      const Lane t = B.a[std::size_t(i)] * B.K[k] * B.b[std::size_t(j)];
+      num += (t - B.T[k]).abs();
+      den += B.T[k].abs();
+      B.T[k] = (active > S(0)).select(t, B.T[k]);
+    }
+  B.err = num / (den + S(1e-10));
+}
+
+template <class S>
+typename Block<S>::Lane value(Block<S>& B, bool exact) {
+  using Lane = typename Block<S>::Lane;
+  const Index n = B.n, m = B.m;
+  node_cost(B);
+  Lane v = Lane::Zero();
+  for (Index k = 0; k < n * m; ++k) v += B.L[std::size_t(k)] * B.T[std::size_t(k)];
+  if (!exact) return v;
+  // Replace the uniform-marginal constant by the plan's own marginals r, c:
+  //   sum_ik Cs_ik^2 r_i r_k + sum_jl Ct_jl^2 c_j c_l - (what L used: cs . r + ct . c).
+  std::vector<Lane> r(static_cast<std::size_t>(n), Lane::Zero()), c(static_cast<std::size_t>(m), Lane::Zero());
+  for (Index i = 0; i < n; ++i)
+    for (Index j = 0; j < m; ++j) {
+      r[std::size_t(i)] += B.T[std::size_t(i * m + j)];
+      c[std::size_t(j)] += B.T[std::size_t(i * m + j)];
+    }
+  for (Index i = 0; i < n; ++i) {
+    v -= B.cs[std::size_t(i)] * r[std::size_t(i)];
+    for (Index k = 0; k < n; ++k) v += B.Cs[std::size_t(i * n + k)].square() * r[std::size_t(i)] * r[std::size_t(k)];
+  }
+  for (Index j = 0; j < m; ++j) {
+    v -= B.ct[std::size_t(j)] * c[std::size_t(j)];
+    for (Index l = 0; l < m; ++l) v += B.Ct[std::size_t(j * m + l)].square() * c[std::size_t(j)] * c[std::size_t(l)];
+  }
+  return v;
+}
+
+struct FlopModel {
+  double cost, kern, sweep, plan, value;
+  FlopModel(Index n, Index m, int W) {
+    const double nm = double(n * m);
+    cost = W * (2.0 * nm * double(n + m) + 3.0 * nm);
+    kern = W * 3.0 * nm;
+    sweep = W * (4.0 * nm + 4.0 * double(n) + 2.0 * double(m));
+    plan = W * 5.0 * nm;
+    value = cost + W * (2.0 * nm + 3.0 * double(n * n + m * m));
+  }
+};
+
+// The log-domain version of the same algorithm, for one problem (Safe-mode fallback).
+template <class S>
+std::pair<double, int> solve_log_domain(const S* Cs, const S* Ct, Index n, Index m, const BatchedGWOptions& o) {
+  using V = Eigen::ArrayXd;
+  using Mx = Eigen::ArrayXXd;
+  const double p = 1.0 / double(n), q = 1.0 / double(m), beta = o.beta;
+  Mx A(n, n), Bm(m, m);
+  for (Index i = 0; i < n; ++i)
+    for (Index k = 0; k < n; ++k) A(i, k) = double(Cs[i * n + k]);
+  for (Index j = 0; j < m; ++j)
+    for (Index l = 0; l < m; ++l) Bm(j, l) = double(Ct[j * m + l]);
+  const V cs = (A.square().rowwise().sum()) * p, ct = (Bm.square().rowwise().sum()) * q;
+  Mx T = Mx::Constant(n, m, p * q);
+  auto cost_of = [&](const Mx& P) {
+    Mx Lc = (-2.0 * (A.matrix() * P.matrix() * Bm.matrix().transpose())).array();
+    Lc.colwise() += cs;
+    Lc.rowwise() += ct.transpose();
+    return Lc;
+  };
+  auto lse = [](const V& x) {
+    const double mx = x.maxCoeff();
+    return std::isinf(mx) ? mx : mx + std::log((x - mx).exp().sum());
+  };
+  int it = 0;
+  for (; it < o.outer_iter; ++it) {
+    const Mx Lc = cost_of(T);
+    Mx logK = -Lc / beta;
+    if (o.solver == BatchedSolver::Proximal)
+      logK += (T > 0).select(T.log(), -std::numeric_limits<double>::infinity());
+    V la = V::Constant(n, std::log(p)), lb(m);
+    for (int s = 0; s < o.inner_iter; ++s) {
+      for (Index j = 0; j < m; ++j) lb[j] = std::log(q) - lse(logK.col(j) + la);
+      V la_new(n);
+      for (Index i = 0; i < n; ++i) la_new[i] = std::log(p) - lse(logK.row(i).transpose() + lb);
+      const double sh = std::max(la.maxCoeff(), la_new.maxCoeff());
+      const double err = ((la_new - sh).exp() - (la - sh).exp()).abs().sum() / (la - sh).exp().sum();
+      la = la_new;
+      if (err <= o.inner_tol) break;
+    }
+    Mx Tn(n, m);
+    for (Index i = 0; i < n; ++i)
+      for (Index j = 0; j < m; ++j) Tn(i, j) = std::exp(la[i] + logK(i, j) + lb[j]);
+    const double err = (Tn - T).abs().sum() / (T.abs().sum() + 1e-10);
+    T = Tn;
+    if (err <= o.outer_tol) {
+      ++it;
+      break;
+    }
+  }
+  const Mx Lc = cost_of(T);
+  double v = (Lc * T).sum();
+  if (o.exact_value) {
+    const V r = T.rowwise().sum(), c = T.colwise().sum().transpose();
+    v += -(cs * r).sum() + (r.matrix().transpose() * A.square().matrix() * r.matrix()).value() - (ct * c).sum() +
+         (c.matrix().transpose() * Bm.square().matrix() * c.matrix()).value();
+  }
+  return {v, it};
+}
+
+template <class S>
+BatchedGWResult<S> solve(const char* fn, const GraphBatch<S>& src, const GraphBatch<S>& tgt,
+                         const std::vector<std::pair<Index, Index>>* pairs, const BatchedGWOptions& o_in) {
+  o_in.validate();
+  BatchedGWOptions o = o_in;
+  const bool reference = o.numerics == BatchedNumerics::Reference;
+  if (reference) o.exact_value = false;
+  auto check_batch = [&](const GraphBatch<S>& g, const char* name) {
+    if (g.count < 0) detail::throw_invalid_arg(fn, name, "has a negative count");
+    if (g.count > 0 && !g.data) detail::throw_invalid_arg(fn, name, "has no data");
+    if (g.n < 1 || g.n > 16)
+      detail::throw_invalid_arg(fn, name, "must have between 1 and 16 nodes per graph, got " + std::to_string(g.n));
+    for (Index k = 0; k < g.count * g.n * g.n; ++k)
+      if (!std::isfinite(g.data[k]))
+        detail::throw_invalid_arg(fn, name, "has a NaN or infinite entry in graph " + std::to_string(k / (g.n * g.n)));
+  };
+  check_batch(src, "sources");
+  check_batch(tgt, "targets");
+  Problems<S> P{&src, &tgt, pairs, pairs ? Index(pairs->size()) : src.count * tgt.count};
+  if (pairs)
+    for (std::size_t i = 0; i < pairs->size(); ++i) {
+      const auto [s, t] = (*pairs)[i];
+      if (s < 0 || s >= src.count || t < 0 || t >= tgt.count)
+        detail::throw_invalid_arg(fn, "pairs", "entry " + std::to_string(i) + " refers to a graph out of range");
+    }
+
+  constexpr int W = Block<S>::W;
+  const Index n = src.n, m = tgt.n;
+  const Index nblocks = (P.count + W - 1) / W;
+  BatchedGWResult<S> res;
+  res.values.resize(P.count);
+  res.outer_iterations.resize(P.count);
+  const FlopModel fm(n, m, W);
+  const int threads =
+      P.count >= o.parallel_min_problems ? (o.num_threads > 0 ? o.num_threads : omp_get_max_threads()) : 1;
+  std::vector<char> fallback(static_cast<std::size_t>(P.count), 0);
+  double flops = 0;
+  Index converged = 0;
+
+  if (o.stopping == BatchedStopping::PerProblem) {
+#pragma omp parallel num_threads(threads) reduction(+ : flops, converged)
+    {
+      Block<S> B;
+      B.resize(n, m);
+#pragma omp for schedule(dynamic, 4)
+      for (Index blk = 0; blk < nblocks; ++blk) {
+        const Index first = blk * W;
+        load(B, P, first);
+        for (int it = 0; it < o.outer_iter && (B.outer_active > S(0)).any(); ++it) {
+          node_cost(B);
+          kernel(B, o);
+          for (auto& x : B.a) x = (B.outer_active > S(0)).select(S(1) / S(n), x);
+          B.inner_active = B.outer_active;
+          flops += fm.cost + fm.kern;
+          for (int s = 0; s < o.inner_iter && (B.inner_active > S(0)).any(); ++s) {
+            sweep(B, B.inner_active, reference);
+            flops += fm.sweep;
+            B.inner_active = (B.err > S(o.inner_tol)).select(B.inner_active, S(0));
+          }
+          update_plan(B, B.outer_active);
+          flops += fm.plan;
+          B.outer_count += (B.outer_active > S(0)).template cast<int>();
+          B.outer_active = (B.err > S(o.outer_tol)).select(B.outer_active, S(0));
+          if (!reference) B.outer_active = (B.bad > S(0)).select(S(0), B.outer_active);
+        }
+        const auto v = value(B, o.exact_value);
+        flops += fm.value;
+        for (int l = 0; l < W; ++l) {
+          if (B.valid[l] == S(0)) continue;
+          const Index i = first + l;
+          res.values[i] = v[l];
+          res.outer_iterations[i] = B.outer_count[l];
+          if (B.bad[l] > S(0) || !std::isfinite(double(v[l]))) fallback[std::size_t(i)] = 1;
+          else if (B.outer_active[l] == S(0)) ++converged;
+        }
+      }
+    }
+  } else {
+    // Batch-wide stopping: all blocks advance together and stop when every problem is done.
+    std::vector<Block<S>> blocks(static_cast<std::size_t>(nblocks));
+    for (Index blk = 0; blk < nblocks; ++blk) {
+      blocks[std::size_t(blk)].resize(n, m);
+      load(blocks[std::size_t(blk)], P, blk * W);
+    }
+    int it = 0;
+    bool outer_done = false;
+    for (; it < o.outer_iter && !outer_done; ++it) {
+#pragma omp parallel for num_threads(threads) schedule(static)
+      for (Index blk = 0; blk < nblocks; ++blk) {
+        auto& B = blocks[std::size_t(blk)];
+        node_cost(B);
+        kernel(B, o);
+        for (auto& x : B.a) x.setConstant(S(1) / S(n));
+      }
+      flops += double(nblocks) * (fm.cost + fm.kern);
+      for (int s = 0; s < o.inner_iter; ++s) {
+        double worst = 0;
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : worst)
+        for (Index blk = 0; blk < nblocks; ++blk) {
+          auto& B = blocks[std::size_t(blk)];
+          sweep(B, B.valid, reference);
+          worst = std::max(worst, double((B.err * B.valid).maxCoeff()));
+        }
+        flops += double(nblocks) * fm.sweep;
+        if (!(worst > o.inner_tol)) break;
+      }
+      double worst = 0;
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : worst)
+      for (Index blk = 0; blk < nblocks; ++blk) {
+        auto& B = blocks[std::size_t(blk)];
+        update_plan(B, B.valid);
+        worst = std::max(worst, double((B.err * B.valid).maxCoeff()));
+      }
+      flops += double(nblocks) * fm.plan;
+      outer_done = !(worst > o.outer_tol);
+    }
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : converged)
+    for (Index blk = 0; blk < nblocks; ++blk) {
+      auto& B = blocks[std::size_t(blk)];
+      const auto v = value(B, o.exact_value);
+      for (int l = 0; l < W; ++l) {
+        if (B.valid[l] == S(0)) continue;
+        const Index i = blk * W + l;
+        res.values[i] = v[l];
+        res.outer_iterations[i] = it;
+        if (B.bad[l] > S(0) || !std::isfinite(double(v[l]))) fallback[std::size_t(i)] = 1;
+        else if (outer_done) ++converged;
+      }
+    }
+    flops += double(nblocks) * fm.value;
+  }
+
+  // Problems whose kernel under- or overflowed: the same algorithm in the log domain.
+  if (!reference) {
+    for (Index i = 0; i < P.count; ++i) {
+      if (!fallback[std::size_t(i)]) continue;
+      const auto [s, t] = P.at(i);
+      const auto [v, its] = solve_log_domain(src.graph(s), tgt.graph(t), n, m, o);
+      res.values[i] = S(v);
+      res.outer_iterations[i] = its;
+      ++res.log_domain_fallbacks;
+      if (its < o.outer_iter) ++converged;
+    }
+  }
+  res.converged = converged;
+  res.flops = flops;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s: %lld problems (%lld x %lld nodes), %lld converged, %lld log-domain fallbacks",
+                fn, static_cast<long long>(P.count), static_cast<long long>(n), static_cast<long long>(m),
+                static_cast<long long>(converged), static_cast<long long>(res.log_domain_fallbacks));
+  res.message = buf;
+  return res;
+}
+
+}  // namespace
+
+BatchedGWResult<double> batched_gw_all_pairs(const GraphBatch<double>& s, const GraphBatch<double>& t,
+                                             const BatchedGWOptions& o) {
+  return solve<double>("batched_gw_all_pairs", s, t, nullptr, o);
+}
+BatchedGWResult<float> batched_gw_all_pairs(const GraphBatch<float>& s, const GraphBatch<float>& t,
+                                            const BatchedGWOptions& o) {
+  return solve<float>("batched_gw_all_pairs", s, t, nullptr, o);
+}
+BatchedGWResult<double> batched_gw(const GraphBatch<double>& s, const GraphBatch<double>& t,
+                                   const std::vector<std::pair<Index, Index>>& pairs, const BatchedGWOptions& o) {
+  return solve<double>("batched_gw", s, t, &pairs, o);
+}
+BatchedGWResult<float> batched_gw(const GraphBatch<float>& s, const GraphBatch<float>& t,
+                                  const std::vector<std::pair<Index, Index>>& pairs, const BatchedGWOptions& o) {
+  return solve<float>("batched_gw", s, t, &pairs, o);
+}
+
+}  // namespace gwot

@@ -1,0 +1,326 @@
+// Batched small-graph GW and the graph-set discrepancy: against a plain scalar implementation
+// of the SPD reference algorithm, against problems solved alone, and against brute force.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "gwot/batched.hpp"
+#include "gwot/error.hpp"
+#include "gwot/graph_set.hpp"
+
+using gwot::BatchedGWOptions;
+using gwot::GraphBatch;
+using gwot::Index;
+
+namespace {
+
+// Distance graphs of random point configurations (SPD's synergy graphs), [count, n, n].
+std::vector<double> random_graphs(Index count, Index n, unsigned seed, double scale = 1.0) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<double> g(std::size_t(count * n * n));
+  std::vector<double> x(static_cast<std::size_t>(n)), y(static_cast<std::size_t>(n));
+  for (Index c = 0; c < count; ++c) {
+    for (Index i = 0; i < n; ++i) {
+      x[std::size_t(i)] = scale * U(rng);
+      y[std::size_t(i)] = scale * U(rng);
+    }
+    for (Index i = 0; i < n; ++i)
+      for (Index j = 0; j < n; ++j)
+        g[std::size_t(c * n * n + i * n + j)] =
+            std::hypot(x[std::size_t(i)] - x[std::size_t(j)], y[std::size_t(i)] - y[std::size_t(j)]);
+  }
+  return g;
+}
+
+struct RefProblem {
+  const double* Cs;
+  const double* Ct;
+};
+
+// The SPD reference algorithm written plainly, batch-wide stopping, +1e-10 guards.
+std::vector<double> reference_batch(const std::vector<RefProblem>& P, Index n, Index m, const BatchedGWOptions& o) {
+  const std::size_t N = P.size();
+  const double p = 1.0 / n, q = 1.0 / m;
+  std::vector<std::vector<double>> T(N, std::vector<double>(std::size_t(n * m), p * q)), K = T, L = T;
+  std::vector<std::vector<double>> a(N, std::vector<double>(std::size_t(n))), b(N, std::vector<double>(std::size_t(m)));
+  auto cost = [&](std::size_t k) {
+    const double* Cs = P[k].Cs;
+    const double* Ct = P[k].Ct;
+    for (Index i = 0; i < n; ++i)
+      for (Index j = 0; j < m; ++j) {
+        double cs = 0, ct = 0, x = 0;
+        for (Index i2 = 0; i2 < n; ++i2) cs += Cs[i * n + i2] * Cs[i * n + i2] * p;
+        for (Index j2 = 0; j2 < m; ++j2) ct += Ct[j * m + j2] * Ct[j * m + j2] * q;
+        for (Index i2 = 0; i2 < n; ++i2)
+          for (Index j2 = 0; j2 < m; ++j2) x += Cs[i * n + i2] * T[k][std::size_t(i2 * m + j2)] * Ct[j2 * m + j];
+        L[k][std::size_t(i * m + j)] = cs + ct - 2 * x;
+      }
+  };
+  for (int it = 0; it < o.outer_iter; ++it) {
+    for (std::size_t k = 0; k < N; ++k) {
+      cost(k);
+      for (Index e = 0; e < n * m; ++e) {
+        const double base = std::exp(-L[k][std::size_t(e)] / o.beta);
+        K[k][std::size_t(e)] = o.solver == gwot::BatchedSolver::Proximal ? base * T[k][std::size_t(e)] : base;
+      }
+      std::fill(a[k].begin(), a[k].end(), p);
+    }
+    for (int s = 0; s < o.inner_iter; ++s) {
+      double worst = 0;
+      for (std::size_t k = 0; k < N; ++k) {
+        for (Index j = 0; j < m; ++j) {
+          double t = 0;
+          for (Index i = 0; i < n; ++i) t += K[k][std::size_t(i * m + j)] * a[k][std::size_t(i)];
+          b[k][std::size_t(j)] = q / (t + 1e-10);
+        }
+        double num = 0, den = 0;
+        for (Index i = 0; i < n; ++i) {
+          double t = 0;
+          for (Index j = 0; j < m; ++j) t += K[k][std::size_t(i * m + j)] * b[k][std::size_t(j)];
+          const double an = p / (t + 1e-10);
+          num += std::abs(an - a[k][std::size_t(i)]);
+          den += std::abs(a[k][std::size_t(i)]);
+          a[k][std::size_t(i)] = an;
+        }
+        worst = std::max(worst, num / (den + 1e-10));
+      }
+      if (worst <= o.inner_tol) break;
+    }
+    double worst = 0;
+    for (std::size_t k = 0; k < N; ++k) {
+      double num = 0, den = 0;
+      for (Index i = 0; i < n; ++i)
+        for (Index j = 0; j < m; ++j) {
+          const double t = a[k][std::size_t(i)] * K[k][std::size_t(i * m + j)] * b[k][std::size_t(j)];
+          num += std::abs(t - T[k][std::size_t(i * m + j)]);
+          den += std::abs(T[k][std::size_t(i * m + j)]);
+          T[k][std::size_t(i * m + j)] = t;
+        }
+      worst = std::max(worst, num / (den + 1e-10));
+    }
+    if (worst <= o.outer_tol) break;
+  }
+  std::vector<double> v(N);
+  for (std::size_t k = 0; k < N; ++k) {
+    cost(k);
+    double s = 0;
+    for (Index e = 0; e < n * m; ++e) s += L[k][std::size_t(e)] * T[k][std::size_t(e)];
+    v[k] = s;
+  }
+  return v;
+}
+
+BatchedGWOptions reference_options() {
+  BatchedGWOptions o;
+  o.stopping = gwot::BatchedStopping::BatchWide;
+  o.numerics = gwot::BatchedNumerics::Reference;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("reference-identical mode matches the scalar reference algorithm (double and float)") {
+  for (auto [n, m] : {std::pair<Index, Index>{4, 4}, {3, 5}, {5, 3}, {2, 6}}) {
+    CAPTURE(n);
+    CAPTURE(m);
+    const Index ns = 7, nt = 11;  // 77 problems: several SIMD blocks and a partial one
+    const auto gs = random_graphs(ns, n, 1), gt = random_graphs(nt, m, 2);
+    std::vector<RefProblem> P;
+    for (Index s = 0; s < ns; ++s)
+      for (Index t = 0; t < nt; ++t) P.push_back({gs.data() + s * n * n, gt.data() + t * m * m});
+    for (auto solver : {gwot::BatchedSolver::Proximal, gwot::BatchedSolver::Entropic}) {
+      auto o = reference_options();
+      o.solver = solver;
+      const auto ref = reference_batch(P, n, m, o);
+      const auto r = gwot::batched_gw_all_pairs(GraphBatch<double>{gs.data(), ns, n}, GraphBatch<double>{gt.data(), nt, m}, o);
+      REQUIRE(r.values.size() == Index(ref.size()));
+      for (std::size_t k = 0; k < ref.size(); ++k) CHECK(r.values[Index(k)] == doctest::Approx(ref[k]).epsilon(1e-6).scale(1e-6));
+      const std::vector<float> fs(gs.begin(), gs.end()), ft(gt.begin(), gt.end());
+      const auto rf = gwot::batched_gw_all_pairs(GraphBatch<float>{fs.data(), ns, n}, GraphBatch<float>{ft.data(), nt, m}, o);
+      for (std::size_t k = 0; k < ref.size(); ++k) CHECK(double(rf.values[Index(k)]) == doctest::Approx(ref[k]).epsilon(1e-4).scale(1e-4));
+    }
+  }
+}
+
+TEST_CASE("per-problem mode equals each problem solved alone") {
+  const Index n = 4, ns = 5, nt = 13;
+  const auto gs = random_graphs(ns, n, 3), gt = random_graphs(nt, n, 4);
+  for (auto numerics : {gwot::BatchedNumerics::Reference, gwot::BatchedNumerics::Safe}) {
+    BatchedGWOptions o;
+    o.numerics = numerics;
+    const auto all = gwot::batched_gw_all_pairs(GraphBatch<double>{gs.data(), ns, n}, GraphBatch<double>{gt.data(), nt, n}, o);
+    for (Index s = 0; s < ns; ++s)
+      for (Index t = 0; t < nt; ++t) {
+        const auto one = gwot::batched_gw_all_pairs(GraphBatch<double>{gs.data() + s * n * n, 1, n},
+                                                    GraphBatch<double>{gt.data() + t * n * n, 1, n}, o);
+        CHECK(all.values[s * nt + t] == doctest::Approx(one.values[0]).epsilon(1e-12).scale(1e-12));
+        CHECK(all.outer_iterations[s * nt + t] == one.outer_iterations[0]);
+        if (numerics == gwot::BatchedNumerics::Reference) {
+          // alone, batch-wide and per-problem stopping are the same thing: the scalar reference
+          auto ro = reference_options();
+          const auto ref = reference_batch({{gs.data() + s * n * n, gt.data() + t * n * n}}, n, n, ro);
+          CHECK(one.values[0] == doctest::Approx(ref[0]).epsilon(1e-9).scale(1e-9));
+        }
+      }
+    CHECK(all.converged == ns * nt);
+  }
+  // Explicit pair lists give the same values as all pairs.
+  std::vector<std::pair<Index, Index>> pairs{{0, 3}, {4, 12}, {2, 2}};
+  const auto all = gwot::batched_gw_all_pairs(GraphBatch<double>{gs.data(), ns, n}, GraphBatch<double>{gt.data(), nt, n});
+  const auto some = gwot::batched_gw(GraphBatch<double>{gs.data(), ns, n}, GraphBatch<double>{gt.data(), nt, n}, pairs);
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    CHECK(some.values[Index(k)] == doctest::Approx(all.values[pairs[k].first * nt + pairs[k].second]).epsilon(1e-12));
+}
+
+TEST_CASE("identical graphs have GW close to 0, safe values are non-negative") {
+  const Index n = 4, count = 20;
+  const auto g = random_graphs(count, n, 5);
+  const GraphBatch<double> G{g.data(), count, n};
+  const auto r = gwot::batched_gw_all_pairs(G, G);
+  for (Index i = 0; i < count; ++i) {
+    for (Index j = 0; j < count; ++j) CHECK(r.values[i * count + j] >= -1e-12);
+    // The proximal plan at beta = 0.1 is not exactly the identity coupling; it is close.
+    CHECK(r.values[i * count + i] <= 0.25 * r.values.segment(i * count, count).maxCoeff() + 1e-12);
+  }
+}
+
+TEST_CASE("kernel underflow: the reference returns 0 silently, Safe mode stays finite and correct") {
+  // Points spread over [-30, 30]: L / beta reaches thousands and exp(-L / beta) underflows.
+  const Index n = 4, count = 6;
+  const auto g = random_graphs(count, n, 6, 30.0);
+  const auto h = random_graphs(count, n, 7, 30.0);
+  const GraphBatch<double> A{g.data(), count, n}, B{h.data(), count, n};
+  const auto ref = gwot::batched_gw_all_pairs(A, B, reference_options());
+  const auto safe = gwot::batched_gw_all_pairs(A, B);
+  int zeros = 0;
+  for (Index k = 0; k < ref.values.size(); ++k) {
+    CHECK(std::isfinite(ref.values[k]));
+    if (ref.values[k] == 0.0) ++zeros;
+    CHECK(std::isfinite(safe.values[k]));
+    CHECK(safe.values[k] > 0.0);
+  }
+  MESSAGE("reference numerics returned exactly 0 for " << zeros << " of " << ref.values.size() << " distinct far-apart pairs");
+  CHECK(zeros > 0);
+  // Safe values are the same algorithm in exact arithmetic: scaling all distances by s scales
+  // the problem like beta -> beta / s^2; compare with the unscaled problem at that beta.
+  std::vector<double> g1(g), h1(h);
+  for (auto& x : g1) x /= 30.0;
+  for (auto& x : h1) x /= 30.0;
+  BatchedGWOptions o;
+  o.beta = 0.1 / (30.0 * 30.0);
+  const auto scaled = gwot::batched_gw_all_pairs(GraphBatch<double>{g1.data(), count, n}, GraphBatch<double>{h1.data(), count, n}, o);
+  for (Index k = 0; k < safe.values.size(); ++k)
+    CHECK(safe.values[k] == doctest::Approx(scaled.values[k] * 900.0).epsilon(1e-6));
+}
+
+TEST_CASE("graph-set discrepancy equals brute-force matching") {
+  const Index n = 4, T = 3, B = 4, K = 3;
+  const auto cur = random_graphs(T, n, 10);
+  std::vector<std::vector<double>> sets;
+  std::vector<GraphBatch<double>> others;
+  for (Index k = 0; k < K; ++k) sets.push_back(random_graphs(B + k, n, unsigned(20 + k)));
+  for (Index k = 0; k < K; ++k) others.push_back({sets[std::size_t(k)].data(), B + k, n});
+  const GraphBatch<double> C{cur.data(), T, n};
+  const auto r = gwot::graph_set_discrepancy(C, others);
+  REQUIRE(r.costs.size() == std::size_t(K));
+  double best_all = INFINITY;
+  Index best_k = -1;
+  for (Index k = 0; k < K; ++k) {
+    const auto single = gwot::batched_gw_all_pairs(C, others[std::size_t(k)]);
+    const auto& D = r.costs[std::size_t(k)];
+    for (Index t = 0; t < T; ++t)
+      for (Index b = 0; b < B + k; ++b) CHECK(D(t, b) == doctest::Approx(single.values[t * (B + k) + b]).epsilon(1e-12));
+    // all injective maps {0..T-1} -> {0..B_k-1}
+    double best = INFINITY;
+    std::vector<Index> cols(static_cast<std::size_t>(B + k));
+    std::iota(cols.begin(), cols.end(), Index(0));
+    do {
+      double s = 0;
+      for (Index t = 0; t < T; ++t) s += D(t, cols[std::size_t(t)]);
+      best = std::min(best, s);
+    } while (std::next_permutation(cols.begin(), cols.end()));
+    CHECK(r.matched_sum[k] == doctest::Approx(best).epsilon(1e-12));
+    if (best < best_all) {
+      best_all = best;
+      best_k = k;
+    }
+  }
+  CHECK(r.nearest == best_k);
+  CHECK(r.discrepancy == doctest::Approx(best_all).epsilon(1e-12));
+  CHECK(r.optimal_discrepancy == doctest::Approx(best_all).epsilon(1e-12));
+  CHECK(r.per_graph.sum() == doctest::Approx(best_all).epsilon(1e-12));
+  // ablations
+  gwot::GraphSetOptions o;
+  o.sparse_return = true;
+  const auto sp = gwot::graph_set_discrepancy(C, others, o);
+  CHECK(sp.per_graph.head(T - 1).cwiseAbs().sum() == 0.0);
+  CHECK(sp.per_graph[T - 1] == doctest::Approx(best_all).epsilon(1e-12));
+  o = {};
+  o.optimal_matching = false;
+  const auto id = gwot::graph_set_discrepancy(C, others, o);
+  for (Index k = 0; k < K; ++k) {
+    double diag = 0;
+    for (Index t = 0; t < T; ++t) diag += r.costs[std::size_t(k)](t, t);
+    CHECK(id.matched_sum[k] == doctest::Approx(diag).epsilon(1e-12));
+    CHECK(id.matched_sum[k] >= r.matched_sum[k] - 1e-12);
+  }
+  CHECK(id.optimal_discrepancy == doctest::Approx(best_all).epsilon(1e-12));
+  o = {};
+  o.value = gwot::GraphSetValue::Root;
+  const auto root = gwot::graph_set_discrepancy(C, others, o);
+  CHECK(root.costs[0](1, 2) == doctest::Approx(std::sqrt(r.costs[0](1, 2))).epsilon(1e-12));
+  o = {};
+  o.matching_gw = BatchedGWOptions{};
+  o.matching_gw->outer_iter = 2;
+  const auto sub = gwot::graph_set_discrepancy(C, others, o);
+  CHECK(sub.costs[0](0, 0) == doctest::Approx(r.costs[0](0, 0)).epsilon(1e-12));  // costs from the main solver
+  CHECK(sub.discrepancy >= r.discrepancy - 1e-12);                                 // never better than optimal
+}
+
+TEST_CASE("d_sp metric: distinct distributions score higher than identical ones; deterministic") {
+  const Index n = 4;
+  // two sets drawn from the same distribution and one from a stretched one
+  auto a = random_graphs(60, n, 30), b = random_graphs(60, n, 31), c = random_graphs(60, n, 32, 3.0);
+  gwot::DspMetricOptions o;
+  o.subset = 10;
+  o.repeats = 5;
+  o.seed = 7;
+  const std::vector<GraphBatch<double>> same{{a.data(), 60, n}, {b.data(), 60, n}};
+  const std::vector<GraphBatch<double>> diff{{a.data(), 60, n}, {c.data(), 60, n}};
+  const auto rs = gwot::dsp_metric(same, o), rd = gwot::dsp_metric(diff, o);
+  CHECK(rd.mean > 3 * rs.mean);
+  const auto again = gwot::dsp_metric(same, o);
+  CHECK(again.mean == rs.mean);
+  CHECK(rs.subset == 10);
+  o.subset = 0;
+  CHECK(gwot::dsp_metric(same, o).subset == 1);  // 60 / 100 rounds down, at least 1
+}
+
+TEST_CASE("batched and graph-set input validation") {
+  const auto g = random_graphs(3, 4, 1);
+  const GraphBatch<double> G{g.data(), 3, 4};
+  auto message_of = [](auto&& f) {
+    try {
+      f();
+    } catch (const gwot::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  CHECK(message_of([&] { gwot::batched_gw_all_pairs(GraphBatch<double>{g.data(), 1, 17}, G); }).find("between 1 and 16 nodes") != std::string::npos);
+  std::vector<double> bad(g);
+  bad[5] = NAN;
+  CHECK(message_of([&] { gwot::batched_gw_all_pairs(G, GraphBatch<double>{bad.data(), 3, 4}); }).find("'targets' has a NaN") != std::string::npos);
+  BatchedGWOptions o;
+  o.beta = 0;
+  CHECK(message_of([&] { gwot::batched_gw_all_pairs(G, G, o); }).find("beta") != std::string::npos);
+  CHECK(message_of([&] { gwot::batched_gw(G, G, {{0, 3}}); }).find("out of range") != std::string::npos);
+  const std::vector<GraphBatch<double>> small{{g.data(), 2, 4}};
+  CHECK(message_of([&] { gwot::graph_set_discrepancy(G, small); }).find("fewer than the 3") != std::string::npos);
+  CHECK(message_of([&] { gwot::graph_set_discrepancy(G, {}); }).find("'others' is empty") != std::string::npos);
+}
