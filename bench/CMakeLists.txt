@@ -15,4 +15,7 @@ target_link_libraries(bench_gromov PRIVATE gwot::gwot benchmark::benchmark_main 
 add_executable(bench_graph_matching bench_graph_matching.cpp)
 target_link_libraries(bench_graph_matching PRIVATE gwot::gwot benchmark::benchmark_main gwot_build_flags)
 
+add_executable(bench_batched bench_batched.cpp)
+target_link_libraries(bench_batched PRIVATE gwot::gwot benchmark::benchmark_main gwot_build_flags)
+
 add_subdirectory(peers)

@@ -335,13 +335,16 @@ TEST_CASE("FGW-1: fused GW with reversed features gives the anti-identity (POT t
 
 TEST_CASE("sparse and dense structure matrices agree") {
   // Two random graphs (adjacency), 30 nodes.
+  // Weighted edges: 0/1 adjacency makes the linearised costs full of ties, and CG's path then
+  // depends on rounding (dense and sparse products round differently).
   std::mt19937 rng(3);
   std::bernoulli_distribution edge(0.15);
+  std::uniform_real_distribution<double> weight(0.5, 1.5);
   const int n = 30;
   Matrix<double> A = Matrix<double>::Zero(n, n), B;
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j)
-      if (edge(rng)) A(i, j) = A(j, i) = 1.0;
+      if (edge(rng)) A(i, j) = A(j, i) = weight(rng);
   std::vector<int> perm(n);
   std::iota(perm.begin(), perm.end(), 0);
   std::shuffle(perm.begin(), perm.end(), rng);

@@ -7,7 +7,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
+#include <type_traits>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -44,25 +46,39 @@ constexpr int lanes_for() {
   return sizeof(S) == 8 ? 8 : 16;
 }
 
-template <class S>
+// A block of W problems. N, M > 0 fix the graph sizes at compile time (fully unrolled loops,
+// storage in std::array); N = M = 0 is the general runtime-sized version.
+template <class S, int N = 0, int M = 0>
 struct Block {
+  using Scalar = S;
   static constexpr int W = lanes_for<S>();
   using Lane = Eigen::Array<S, W, 1>;
-  Index n = 0, m = 0;
-  std::vector<Lane> Cs, Ct, T, K, X, L, a, b, cs, ct;
+  template <int Size>
+  using Store = std::conditional_t<(N > 0), std::array<Lane, std::size_t(Size > 0 ? Size : 1)>, std::vector<Lane>>;
+  Index n_ = N, m_ = M;
+  Store<N * N> Cs;
+  Store<M * M> Ct;
+  Store<N * M> T, K, X, L;
+  Store<N> a, cs;
+  Store<M> b, ct;
   Lane outer_active, inner_active, valid, bad, err;
   Eigen::Array<int, W, 1> outer_count;
 
-  void resize(Index n_, Index m_) {
-    n = n_;
-    m = m_;
-    Cs.resize(std::size_t(n * n));
-    Ct.resize(std::size_t(m * m));
-    for (auto* v : {&T, &K, &X, &L}) v->resize(std::size_t(n * m));
-    a.resize(std::size_t(n));
-    cs.resize(std::size_t(n));
-    b.resize(std::size_t(m));
-    ct.resize(std::size_t(m));
+  constexpr Index n() const { if constexpr (N > 0) return N; else return n_; }
+  constexpr Index m() const { if constexpr (M > 0) return M; else return m_; }
+
+  void resize(Index n0, Index m0) {
+    if constexpr (N == 0) {
+      n_ = n0;
+      m_ = m0;
+      Cs.resize(std::size_t(n0 * n0));
+      Ct.resize(std::size_t(m0 * m0));
+      for (auto* v : {&T, &K, &X, &L}) v->resize(std::size_t(n0 * m0));
+      a.resize(std::size_t(n0));
+      cs.resize(std::size_t(n0));
+      b.resize(std::size_t(m0));
+      ct.resize(std::size_t(m0));
+    }
   }
 };
 
@@ -79,10 +95,11 @@ struct Problems {
 };
 
 // Loads problems [first, first + W) (padding with the first one, marked invalid).
-template <class S>
-void load(Block<S>& B, const Problems<S>& P, Index first) {
-  constexpr int W = Block<S>::W;
-  const Index n = B.n, m = B.m;
+template <class Blk>
+void load(Blk& B, const Problems<typename Blk::Scalar>& P, Index first) {
+  using S = typename Blk::Scalar;
+  constexpr int W = Blk::W;
+  const Index n = B.n(), m = B.m();
   for (int l = 0; l < W; ++l) {
     const Index i = first + l < P.count ? first + l : first;
     B.valid[l] = first + l < P.count ? S(1) : S(0);
@@ -109,10 +126,75 @@ void load(Block<S>& B, const Problems<S>& P, Index first) {
   B.outer_count.setZero();
 }
 
+// Loads problem i into lane l and resets that lane's state.
+template <class Blk>
+void load_lane(Blk& B, const Problems<typename Blk::Scalar>& P, int l, Index i) {
+  using S = typename Blk::Scalar;
+  const Index n = B.n(), m = B.m();
+  const auto [s, t] = P.at(i);
+  const S* cs = P.src->graph(s);
+  const S* ct = P.tgt->graph(t);
+  for (Index k = 0; k < n * n; ++k) B.Cs[std::size_t(k)][l] = cs[k];
+  for (Index k = 0; k < m * m; ++k) B.Ct[std::size_t(k)][l] = ct[k];
+  for (Index r = 0; r < n; ++r) {
+    S acc = 0;
+    for (Index k = 0; k < n; ++k) acc += cs[r * n + k] * cs[r * n + k];
+    B.cs[std::size_t(r)][l] = acc / S(n);
+  }
+  for (Index r = 0; r < m; ++r) {
+    S acc = 0;
+    for (Index k = 0; k < m; ++k) acc += ct[r * m + k] * ct[r * m + k];
+    B.ct[std::size_t(r)][l] = acc / S(m);
+  }
+  for (auto& x : B.T) x[l] = S(1) / S(n * m);
+  B.valid[l] = S(1);
+  B.outer_active[l] = S(1);
+  B.bad[l] = S(0);
+  B.outer_count[l] = 0;
+}
+
+// The value of lane l's plan (scalar; called once per problem).
+template <class Blk>
+double lane_value(const Blk& B, int l, bool exact) {
+  using S = typename Blk::Scalar;
+  const Index n = B.n(), m = B.m();
+  const S p = S(1) / S(n), q = S(1) / S(m);
+  std::vector<S> r(static_cast<std::size_t>(n), S(0)), c(static_cast<std::size_t>(m), S(0));
+  auto T = [&](Index i, Index j) { return B.T[std::size_t(i * m + j)][l]; };
+  for (Index i = 0; i < n; ++i)
+    for (Index j = 0; j < m; ++j) {
+      r[std::size_t(i)] += T(i, j);
+      c[std::size_t(j)] += T(i, j);
+    }
+  // constant part: with the plan's marginals (exact) or the uniform ones (reference formula)
+  S v = 0;
+  for (Index i = 0; i < n; ++i)
+    for (Index k = 0; k < n; ++k) {
+      const S w = exact ? r[std::size_t(k)] : p;
+      v += B.Cs[std::size_t(i * n + k)][l] * B.Cs[std::size_t(i * n + k)][l] * w * r[std::size_t(i)];
+    }
+  for (Index j = 0; j < m; ++j)
+    for (Index k = 0; k < m; ++k) {
+      const S w = exact ? c[std::size_t(k)] : q;
+      v += B.Ct[std::size_t(j * m + k)][l] * B.Ct[std::size_t(j * m + k)][l] * w * c[std::size_t(j)];
+    }
+  // - 2 <Cs T Ct^T, T>
+  S cross = 0;
+  for (Index i = 0; i < n; ++i)
+    for (Index j = 0; j < m; ++j) {
+      S y = 0;
+      for (Index k = 0; k < n; ++k)
+        for (Index h = 0; h < m; ++h) y += B.Cs[std::size_t(i * n + k)][l] * T(k, h) * B.Ct[std::size_t(j * m + h)][l];
+      cross += y * T(i, j);
+    }
+  return double(v - S(2) * cross);
+}
+
 // L = cs 1^T + 1 ct^T - 2 Cs T Ct^T
-template <class S>
-void node_cost(Block<S>& B) {
-  const Index n = B.n, m = B.m;
+template <class Blk>
+void node_cost(Blk& B) {
+  using S = typename Blk::Scalar;
+  const Index n = B.n(), m = B.m();
   for (Index i = 0; i < n; ++i)
     for (Index l = 0; l < m; ++l) {
       auto& x = B.X[std::size_t(i * m + l)];
@@ -121,19 +203,20 @@ void node_cost(Block<S>& B) {
     }
   for (Index i = 0; i < n; ++i)
     for (Index j = 0; j < m; ++j) {
-      typename Block<S>::Lane y = B.X[std::size_t(i * m)] * B.Ct[std::size_t(j * m)];
+      typename Blk::Lane y = B.X[std::size_t(i * m)] * B.Ct[std::size_t(j * m)];
       for (Index l = 1; l < m; ++l) y += B.X[std::size_t(i * m + l)] * B.Ct[std::size_t(j * m + l)];
       B.L[std::size_t(i * m + j)] = B.cs[std::size_t(i)] + B.ct[std::size_t(j)] - S(2) * y;
     }
 }
 
-template <class S>
-void kernel(Block<S>& B, const BatchedGWOptions& o) {
-  const Index n = B.n, m = B.m;
+template <class Blk>
+void kernel(Blk& B, const BatchedGWOptions& o) {
+  using S = typename Blk::Scalar;
+  const Index n = B.n(), m = B.m();
   const S inv_beta = S(1) / S(o.beta);
   const bool prox = o.solver == BatchedSolver::Proximal;
   for (Index i = 0; i < n; ++i) {
-    typename Block<S>::Lane shift;
+    typename Blk::Lane shift;
     if (o.numerics == BatchedNumerics::Safe) {
       shift = B.L[std::size_t(i * m)];
       for (Index j = 1; j < m; ++j) shift = shift.min(B.L[std::size_t(i * m + j)]);
@@ -150,10 +233,11 @@ void kernel(Block<S>& B, const BatchedGWOptions& o) {
 
 // One Sinkhorn sweep for the lanes in `active`; returns nothing, fills B.err (relative L1
 // change of a) and flags non-finite lanes in B.bad.
-template <class S>
-void sweep(Block<S>& B, const typename Block<S>::Lane& active, bool reference) {
-  using Lane = typename Block<S>::Lane;
-  const Index n = B.n, m = B.m;
+template <class Blk>
+void sweep(Blk& B, const typename Blk::Lane& active, bool reference) {
+  using S = typename Blk::Scalar;
+  using Lane = typename Blk::Lane;
+  const Index n = B.n(), m = B.m();
   const S p = S(1) / S(n), q = S(1) / S(m);
   const S guard = reference ? S(1e-10) : S(0);
   for (Index j = 0; j < m; ++j) {
@@ -180,10 +264,11 @@ void sweep(Block<S>& B, const typename Block<S>::Lane& active, bool reference) {
 }
 
 // T = diag(a) K diag(b) for the lanes in `active`; returns the relative L1 change in B.err.
-template <class S>
-void update_plan(Block<S>& B, const typename Block<S>::Lane& active) {
-  using Lane = typename Block<S>::Lane;
-  const Index n = B.n, m = B.m;
+template <class Blk>
+void update_plan(Blk& B, const typename Blk::Lane& active) {
+  using S = typename Blk::Scalar;
+  using Lane = typename Blk::Lane;
+  const Index n = B.n(), m = B.m();
   Lane num = Lane::Zero(), den = Lane::Zero();
   for (Index i = 0; i < n; ++i)
     for (Index j = 0; j < m; ++j) {
@@ -196,10 +281,11 @@ void update_plan(Block<S>& B, const typename Block<S>::Lane& active) {
   B.err = num / (den + S(1e-10));
 }
 
-template <class S>
-typename Block<S>::Lane value(Block<S>& B, bool exact) {
-  using Lane = typename Block<S>::Lane;
-  const Index n = B.n, m = B.m;
+template <class Blk>
+typename Blk::Lane value(Blk& B, bool exact) {
+  using S = typename Blk::Scalar;
+  using Lane = typename Blk::Lane;
+  const Index n = B.n(), m = B.m();
   node_cost(B);
   Lane v = Lane::Zero();
   for (Index k = 0; k < n * m; ++k) v += B.L[std::size_t(k)] * B.T[std::size_t(k)];
@@ -294,86 +380,73 @@ std::pair<double, int> solve_log_domain(const S* Cs, const S* Ct, Index n, Index
   return {v, it};
 }
 
-template <class S>
-BatchedGWResult<S> solve(const char* fn, const GraphBatch<S>& src, const GraphBatch<S>& tgt,
-                         const std::vector<std::pair<Index, Index>>* pairs, const BatchedGWOptions& o_in) {
-  o_in.validate();
-  BatchedGWOptions o = o_in;
-  const bool reference = o.numerics == BatchedNumerics::Reference;
-  if (reference) o.exact_value = false;
-  auto check_batch = [&](const GraphBatch<S>& g, const char* name) {
-    if (g.count < 0) detail::throw_invalid_arg(fn, name, "has a negative count");
-    if (g.count > 0 && !g.data) detail::throw_invalid_arg(fn, name, "has no data");
-    if (g.n < 1 || g.n > 16)
-      detail::throw_invalid_arg(fn, name, "must have between 1 and 16 nodes per graph, got " + std::to_string(g.n));
-    for (Index k = 0; k < g.count * g.n * g.n; ++k)
-      if (!std::isfinite(g.data[k]))
-        detail::throw_invalid_arg(fn, name, "has a NaN or infinite entry in graph " + std::to_string(k / (g.n * g.n)));
-  };
-  check_batch(src, "sources");
-  check_batch(tgt, "targets");
-  Problems<S> P{&src, &tgt, pairs, pairs ? Index(pairs->size()) : src.count * tgt.count};
-  if (pairs)
-    for (std::size_t i = 0; i < pairs->size(); ++i) {
-      const auto [s, t] = (*pairs)[i];
-      if (s < 0 || s >= src.count || t < 0 || t >= tgt.count)
-        detail::throw_invalid_arg(fn, "pairs", "entry " + std::to_string(i) + " refers to a graph out of range");
-    }
-
-  constexpr int W = Block<S>::W;
-  const Index n = src.n, m = tgt.n;
+template <class S, int N, int M>
+void run_blocks(const Problems<S>& P, const BatchedGWOptions& o, bool reference, int threads, BatchedGWResult<S>& res,
+                std::vector<char>& fallback, double& flops, Index& converged) {
+  using Blk = Block<S, N, M>;
+  constexpr int W = Blk::W;
+  const Index n = P.src->n, m = P.tgt->n;
   const Index nblocks = (P.count + W - 1) / W;
-  BatchedGWResult<S> res;
-  res.values.resize(P.count);
-  res.outer_iterations.resize(P.count);
   const FlopModel fm(n, m, W);
-  const int threads =
-      P.count >= o.parallel_min_problems ? (o.num_threads > 0 ? o.num_threads : omp_get_max_threads()) : 1;
-  std::vector<char> fallback(static_cast<std::size_t>(P.count), 0);
-  double flops = 0;
-  Index converged = 0;
-
   if (o.stopping == BatchedStopping::PerProblem) {
+    // Lanes are refilled as soon as their problem is done, so every SIMD lane keeps doing
+    // useful work; each lane's arithmetic is independent of its neighbours, so the result of a
+    // problem does not depend on how problems are packed or scheduled.
+    std::atomic<Index> next{0};
 #pragma omp parallel num_threads(threads) reduction(+ : flops, converged)
     {
-      Block<S> B;
+      Blk B;
       B.resize(n, m);
-#pragma omp for schedule(dynamic, 4)
-      for (Index blk = 0; blk < nblocks; ++blk) {
-        const Index first = blk * W;
-        load(B, P, first);
-        for (int it = 0; it < o.outer_iter && (B.outer_active > S(0)).any(); ++it) {
-          node_cost(B);
-          kernel(B, o);
-          for (auto& x : B.a) x = (B.outer_active > S(0)).select(S(1) / S(n), x);
-          B.inner_active = B.outer_active;
-          flops += fm.cost + fm.kern;
-          for (int s = 0; s < o.inner_iter && (B.inner_active > S(0)).any(); ++s) {
-            sweep(B, B.inner_active, reference);
-            flops += fm.sweep;
-            B.inner_active = (B.err > S(o.inner_tol)).select(B.inner_active, S(0));
-          }
-          update_plan(B, B.outer_active);
-          flops += fm.plan;
-          B.outer_count += (B.outer_active > S(0)).template cast<int>();
-          B.outer_active = (B.err > S(o.outer_tol)).select(B.outer_active, S(0));
-          if (!reference) B.outer_active = (B.bad > S(0)).select(S(0), B.outer_active);
+      B.valid.setZero();
+      B.outer_active.setZero();
+      B.bad.setZero();
+      B.outer_count.setZero();
+      Index idx[W];
+      auto refill = [&](int l) {
+        const Index i = next.fetch_add(1);
+        if (i < P.count) {
+          load_lane(B, P, l, i);
+          idx[l] = i;
+        } else {
+          idx[l] = -1;
+          B.valid[l] = S(0);
+          B.outer_active[l] = S(0);
         }
-        const auto v = value(B, o.exact_value);
-        flops += fm.value;
+      };
+      for (int l = 0; l < W; ++l) refill(l);
+      while ((B.outer_active > S(0)).any()) {
+        node_cost(B);
+        kernel(B, o);
+        for (auto& x : B.a) x = (B.outer_active > S(0)).select(S(1) / S(n), x);
+        B.inner_active = B.outer_active;
+        flops += fm.cost + fm.kern;
+        for (int s = 0; s < o.inner_iter && (B.inner_active > S(0)).any(); ++s) {
+          sweep(B, B.inner_active, reference);
+          flops += fm.sweep;
+          B.inner_active = (B.err > S(o.inner_tol)).select(B.inner_active, S(0));
+        }
+        update_plan(B, B.outer_active);
+        flops += fm.plan;
+        B.outer_count += (B.outer_active > S(0)).template cast<int>();
         for (int l = 0; l < W; ++l) {
-          if (B.valid[l] == S(0)) continue;
-          const Index i = first + l;
-          res.values[i] = v[l];
+          if (B.outer_active[l] == S(0)) continue;
+          const bool bad = !reference && B.bad[l] > S(0);
+          const bool done = B.err[l] <= S(o.outer_tol);
+          if (!bad && !done && B.outer_count[l] < o.outer_iter) continue;
+          const Index i = idx[l];
+          const double v = lane_value(B, l, o.exact_value);
+          flops += fm.value / W;
+          res.values[i] = S(v);
           res.outer_iterations[i] = B.outer_count[l];
-          if (B.bad[l] > S(0) || !std::isfinite(double(v[l]))) fallback[std::size_t(i)] = 1;
-          else if (B.outer_active[l] == S(0)) ++converged;
+          if (bad || !std::isfinite(v)) fallback[std::size_t(i)] = 1;
+          else if (done) ++converged;
+          refill(l);
         }
       }
     }
   } else {
     // Batch-wide stopping: all blocks advance together and stop when every problem is done.
-    std::vector<Block<S>> blocks(static_cast<std::size_t>(nblocks));
+    std::vector<Blk> blocks(static_cast<std::size_t>(nblocks));
     for (Index blk = 0; blk < nblocks; ++blk) {
       blocks[std::size_t(blk)].resize(n, m);
       load(blocks[std::size_t(blk)], P, blk * W);
@@ -425,6 +498,51 @@ BatchedGWResult<S> solve(const char* fn, const GraphBatch<S>& src, const GraphBa
     }
     flops += double(nblocks) * fm.value;
   }
+
+}
+
+template <class S>
+BatchedGWResult<S> solve(const char* fn, const GraphBatch<S>& src, const GraphBatch<S>& tgt,
+                         const std::vector<std::pair<Index, Index>>* pairs, const BatchedGWOptions& o_in) {
+  o_in.validate();
+  BatchedGWOptions o = o_in;
+  const bool reference = o.numerics == BatchedNumerics::Reference;
+  if (reference) o.exact_value = false;
+  auto check_batch = [&](const GraphBatch<S>& g, const char* name) {
+    if (g.count < 0) detail::throw_invalid_arg(fn, name, "has a negative count");
+    if (g.count > 0 && !g.data) detail::throw_invalid_arg(fn, name, "has no data");
+    if (g.n < 1 || g.n > 16)
+      detail::throw_invalid_arg(fn, name, "must have between 1 and 16 nodes per graph, got " + std::to_string(g.n));
+    for (Index k = 0; k < g.count * g.n * g.n; ++k)
+      if (!std::isfinite(g.data[k]))
+        detail::throw_invalid_arg(fn, name, "has a NaN or infinite entry in graph " + std::to_string(k / (g.n * g.n)));
+  };
+  check_batch(src, "sources");
+  check_batch(tgt, "targets");
+  Problems<S> P{&src, &tgt, pairs, pairs ? Index(pairs->size()) : src.count * tgt.count};
+  if (pairs)
+    for (std::size_t i = 0; i < pairs->size(); ++i) {
+      const auto [s, t] = (*pairs)[i];
+      if (s < 0 || s >= src.count || t < 0 || t >= tgt.count)
+        detail::throw_invalid_arg(fn, "pairs", "entry " + std::to_string(i) + " refers to a graph out of range");
+    }
+
+  constexpr int W = lanes_for<S>();
+  const Index n = src.n, m = tgt.n;
+  BatchedGWResult<S> res;
+  res.values.resize(P.count);
+  res.outer_iterations.resize(P.count);
+  const int threads =
+      P.count >= o.parallel_min_problems ? (o.num_threads > 0 ? o.num_threads : omp_get_max_threads()) : 1;
+  std::vector<char> fallback(static_cast<std::size_t>(P.count), 0);
+  double flops = 0;
+  Index converged = 0;
+  // Compile-time sizes for the common small graphs (fully unrolled), runtime sizes otherwise.
+  if (n == 4 && m == 4) run_blocks<S, 4, 4>(P, o, reference, threads, res, fallback, flops, converged);
+  else if (n == 3 && m == 3) run_blocks<S, 3, 3>(P, o, reference, threads, res, fallback, flops, converged);
+  else if (n == 5 && m == 5) run_blocks<S, 5, 5>(P, o, reference, threads, res, fallback, flops, converged);
+  else run_blocks<S, 0, 0>(P, o, reference, threads, res, fallback, flops, converged);
+  (void)W;
 
   // Problems whose kernel under- or overflowed: the same algorithm in the log domain.
   if (!reference) {
