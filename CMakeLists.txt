@@ -41,3 +41,8 @@ endif()
 if(GWOT_BUILD_APP AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/spd_app/CMakeLists.txt")
   add_subdirectory(spd_app)
 endif()
+
+option(GWOT_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+if(GWOT_BUILD_PYTHON)
+  add_subdirectory(libgwot/python)
+endif()

@@ -1,0 +1,37 @@
+"""gwot: Python bindings of libgwot (optimal transport on graphs).
+
+Drop-in names for POT and scipy users:
+
+    import gwot as ot                   # ot.sinkhorn, ot.emd, ot.emd2, ot.sinkhorn2
+    from gwot import gromov             # gromov.gromov_wasserstein, entropic_..., fused_...
+    from gwot import linear_sum_assignment   # scipy.optimize's conventions
+
+Arrays: float32 and float64 are used as they are (C-contiguous arrays without a copy);
+other real dtypes are cast to float64. Invalid input raises ValueError (gwot.InvalidArgument,
+a subclass, for errors detected by the C++ library, with its message). Non-convergence is a
+UserWarning. The solvers release the GIL, so they run in parallel from Python threads.
+"""
+from . import _gwot
+from ._gwot import InvalidArgument, __version__
+from ._sinkhorn import sinkhorn, sinkhorn2
+from ._emd import emd, emd2, EmdSolver
+from ._assignment import linear_sum_assignment, hungarian
+from ._gromov import (
+    gromov_wasserstein, gromov_wasserstein2,
+    fused_gromov_wasserstein, fused_gromov_wasserstein2,
+    entropic_gromov_wasserstein, entropic_gromov_wasserstein2,
+    entropic_fused_gromov_wasserstein, entropic_fused_gromov_wasserstein2,
+    gw_tensor_product, gw_loss, gromov_gradients, gw_distance,
+)
+from . import _gromov as gromov  # ot.gromov-style namespace: gwot.gromov.gromov_wasserstein
+
+__all__ = [
+    "InvalidArgument", "__version__",
+    "sinkhorn", "sinkhorn2", "emd", "emd2", "EmdSolver",
+    "linear_sum_assignment", "hungarian",
+    "gromov_wasserstein", "gromov_wasserstein2",
+    "fused_gromov_wasserstein", "fused_gromov_wasserstein2",
+    "entropic_gromov_wasserstein", "entropic_gromov_wasserstein2",
+    "entropic_fused_gromov_wasserstein", "entropic_fused_gromov_wasserstein2",
+    "gw_tensor_product", "gw_loss", "gromov_gradients", "gw_distance", "gromov",
+]
