@@ -1,1 +1,8 @@
-# peer comparison drivers (in progress)
+# Peer comparison driver: a small CLI that runs one gwot solver on problems written as raw
+# binary files by run_peers.py and reports timings as one JSON line (see gwot_peer.cpp).
+add_executable(gwot_peer gwot_peer.cpp)
+target_link_libraries(gwot_peer PRIVATE gwot::gwot gwot_build_flags)
+
+# SPD reward workload against the same batched algorithm in PyTorch (batched_torch.py).
+add_executable(gwot_batched_peer gwot_batched_peer.cpp)
+target_link_libraries(gwot_batched_peer PRIVATE gwot::gwot gwot_build_flags)

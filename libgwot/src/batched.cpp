@@ -121,6 +121,8 @@ void load(Blk& B, const Problems<typename Blk::Scalar>& P, Index first) {
     B.ct[std::size_t(j)] *= inv_m;
   }
   for (auto& t : B.T) t.setConstant(inv_n * inv_m);
+  for (auto& x : B.a) x.setConstant(inv_n);
+  for (auto& x : B.b) x.setConstant(inv_m);
   B.outer_active = B.valid;
   B.bad.setZero();
   B.outer_count.setZero();
@@ -147,6 +149,8 @@ void load_lane(Blk& B, const Problems<typename Blk::Scalar>& P, int l, Index i) 
     B.ct[std::size_t(r)][l] = acc / S(m);
   }
   for (auto& x : B.T) x[l] = S(1) / S(n * m);
+  for (auto& x : B.a) x[l] = S(1) / S(n);
+  for (auto& x : B.b) x[l] = S(1) / S(m);
   B.valid[l] = S(1);
   B.outer_active[l] = S(1);
   B.bad[l] = S(0);
@@ -240,10 +244,13 @@ void sweep(Blk& B, const typename Blk::Lane& active, bool reference) {
   const Index n = B.n(), m = B.m();
   const S p = S(1) / S(n), q = S(1) / S(m);
   const S guard = reference ? S(1e-10) : S(0);
+  // Exact blend for 0/1 masks: active * new + (1 - active) * old (Eigen's select is scalar).
+  const Lane keep = S(1) - active;
   for (Index j = 0; j < m; ++j) {
     Lane s = B.K[std::size_t(j)] * B.a[0];
     for (Index i = 1; i < n; ++i) s += B.K[std::size_t(i * m + j)] * B.a[std::size_t(i)];
-    B.b[std::size_t(j)] = (active > S(0)).select(q / (s + guard), B.b[std::size_t(j)]);
+    auto& bj = B.b[std::size_t(j)];
+    bj = active * (q / (s + guard)) + keep * bj;
   }
   Lane num = Lane::Zero(), den = Lane::Zero();
   for (Index i = 0; i < n; ++i) {
@@ -252,14 +259,17 @@ void sweep(Blk& B, const typename Blk::Lane& active, bool reference) {
     const Lane a_new = p / (s + guard);
     num += (a_new - B.a[std::size_t(i)]).abs();
     den += B.a[std::size_t(i)].abs();
-    B.a[std::size_t(i)] = (active > S(0)).select(a_new, B.a[std::size_t(i)]);
+    B.a[std::size_t(i)] = active * a_new + keep * B.a[std::size_t(i)];
   }
   B.err = num / (den + S(1e-10));
   if (!reference) {
-    Lane finite = Lane::Ones();
-    for (Index i = 0; i < n; ++i) finite *= B.a[std::size_t(i)].isFinite().template cast<S>();
-    for (Index j = 0; j < m; ++j) finite *= B.b[std::size_t(j)].isFinite().template cast<S>();
-    B.bad = B.bad.max(active * (S(1) - finite));
+    // x - x is 0 for finite x and NaN for inf / NaN: one vectorised test for all of a and b.
+    Lane total = B.a[0];
+    for (Index i = 1; i < n; ++i) total += B.a[std::size_t(i)];
+    for (Index j = 0; j < m; ++j) total += B.b[std::size_t(j)];
+    const Lane chk = total - total;
+    for (int l = 0; l < Blk::W; ++l)
+      if (active[l] > S(0) && !(chk[l] == S(0))) B.bad[l] = S(1);
   }
 }
 
@@ -268,6 +278,7 @@ template <class Blk>
 void update_plan(Blk& B, const typename Blk::Lane& active) {
   using S = typename Blk::Scalar;
   using Lane = typename Blk::Lane;
+  const Lane keep = S(1) - active;
   const Index n = B.n(), m = B.m();
   Lane num = Lane::Zero(), den = Lane::Zero();
   for (Index i = 0; i < n; ++i)
@@ -276,7 +287,7 @@ void update_plan(Blk& B, const typename Blk::Lane& active) {
       const Lane t = B.a[std::size_t(i)] * B.K[k] * B.b[std::size_t(j)];
       num += (t - B.T[k]).abs();
       den += B.T[k].abs();
-      B.T[k] = (active > S(0)).select(t, B.T[k]);
+      B.T[k] = active * t + keep * B.T[k];
     }
   B.err = num / (den + S(1e-10));
 }
@@ -397,6 +408,20 @@ void run_blocks(const Problems<S>& P, const BatchedGWOptions& o, bool reference,
     {
       Blk B;
       B.resize(n, m);
+      // Lanes that never receive a problem still compute: give them benign values.
+      auto zero = [](auto& store) {
+        for (auto& x : store) x.setZero();
+      };
+      zero(B.Cs);
+      zero(B.Ct);
+      zero(B.K);
+      zero(B.X);
+      zero(B.L);
+      zero(B.cs);
+      zero(B.ct);
+      for (auto& x : B.T) x.setConstant(S(1) / S(n * m));
+      for (auto& x : B.a) x.setConstant(S(1) / S(n));
+      for (auto& x : B.b) x.setConstant(S(1) / S(m));
       B.valid.setZero();
       B.outer_active.setZero();
       B.bad.setZero();
@@ -417,13 +442,21 @@ void run_blocks(const Problems<S>& P, const BatchedGWOptions& o, bool reference,
       while ((B.outer_active > S(0)).any()) {
         node_cost(B);
         kernel(B, o);
-        for (auto& x : B.a) x = (B.outer_active > S(0)).select(S(1) / S(n), x);
+        {
+          const typename Blk::Lane keep = S(1) - B.outer_active;
+          for (auto& x : B.a) x = B.outer_active * (S(1) / S(n)) + keep * x;
+        }
         B.inner_active = B.outer_active;
         flops += fm.cost + fm.kern;
-        for (int s = 0; s < o.inner_iter && (B.inner_active > S(0)).any(); ++s) {
+        bool any_inner = true;
+        for (int s = 0; s < o.inner_iter && any_inner; ++s) {
           sweep(B, B.inner_active, reference);
           flops += fm.sweep;
-          B.inner_active = (B.err > S(o.inner_tol)).select(B.inner_active, S(0));
+          any_inner = false;
+          for (int l = 0; l < W; ++l) {
+            if (!(B.err[l] > S(o.inner_tol))) B.inner_active[l] = S(0);
+            any_inner |= B.inner_active[l] > S(0);
+          }
         }
         update_plan(B, B.outer_active);
         flops += fm.plan;
