@@ -12,6 +12,7 @@
 #include <type_traits>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -44,6 +45,47 @@ namespace {
 template <class S>
 constexpr int lanes_for() {
   return sizeof(S) == 8 ? 8 : 16;
+}
+
+// 1 where x > t (resp. x < t), 0 elsewhere (also for NaN), as a vector of the lane's scalar:
+// GCC/Clang vector extensions give a branch-free SIMD compare, Eigen 3.4's select does not.
+typedef double gwot_v8d __attribute__((vector_size(64)));
+typedef long long gwot_v8l __attribute__((vector_size(64)));
+typedef float gwot_v16f __attribute__((vector_size(64)));
+typedef int gwot_v16i __attribute__((vector_size(64)));
+template <class S>
+struct VecTypes;
+template <>
+struct VecTypes<double> {
+  using V = gwot_v8d;
+  using I = gwot_v8l;
+};
+template <>
+struct VecTypes<float> {
+  using V = gwot_v16f;
+  using I = gwot_v16i;
+};
+
+template <class Lane, class S>
+Lane gt_mask(const Lane& x, S t) {
+  using V = typename VecTypes<S>::V;
+  using I = typename VecTypes<S>::I;
+  static_assert(sizeof(V) == sizeof(Lane), "lane width");
+  V xv, one, tv;
+  std::memcpy(&xv, x.data(), sizeof xv);
+  for (std::size_t l = 0; l < sizeof(V) / sizeof(S); ++l) {
+    one[l] = S(1);
+    tv[l] = t;
+  }
+  const I m = xv > tv;
+  const V r = (V)(m & (I)one);
+  Lane out;
+  std::memcpy(out.data(), &r, sizeof r);
+  return out;
+}
+template <class Lane, class S>
+Lane lt_mask(const Lane& x, S t) {
+  return gt_mask(Lane(-x), -t);
 }
 
 // A block of W problems. N, M > 0 fix the graph sizes at compile time (fully unrolled loops,
@@ -235,6 +277,33 @@ void kernel(Blk& B, const BatchedGWOptions& o) {
   }
 }
 
+// kernel() for the lanes in `mask` only (others keep their K).
+template <class Blk>
+void kernel_masked(Blk& B, const BatchedGWOptions& o, const typename Blk::Lane& mask) {
+  using S = typename Blk::Scalar;
+  using Lane = typename Blk::Lane;
+  const Index n = B.n(), m = B.m();
+  const S inv_beta = S(1) / S(o.beta);
+  const bool prox = o.solver == BatchedSolver::Proximal;
+  const Lane keep = S(1) - mask;
+  const S big = std::numeric_limits<S>::max();
+  for (Index i = 0; i < n; ++i) {
+    Lane shift;
+    if (o.numerics == BatchedNumerics::Safe) {
+      shift = B.L[std::size_t(i * m)];
+      for (Index j = 1; j < m; ++j) shift = shift.min(B.L[std::size_t(i * m + j)]);
+    } else {
+      shift.setZero();
+    }
+    for (Index j = 0; j < m; ++j) {
+      const std::size_t k = std::size_t(i * m + j);
+      Lane kn = ((shift - B.L[k]) * inv_beta).exp();
+      if (prox) kn *= B.T[k];
+      B.K[k] = mask * kn.min(big) + keep * B.K[k];  // min: no inf * 0 in the blend
+    }
+  }
+}
+
 // One Sinkhorn sweep for the lanes in `active`; returns nothing, fills B.err (relative L1
 // change of a) and flags non-finite lanes in B.bad.
 template <class Blk>
@@ -294,7 +363,6 @@ void update_plan(Blk& B, const typename Blk::Lane& active) {
 
 template <class Blk>
 typename Blk::Lane value(Blk& B, bool exact) {
-  using S = typename Blk::Scalar;
   using Lane = typename Blk::Lane;
   const Index n = B.n(), m = B.m();
   node_cost(B);
@@ -406,75 +474,115 @@ void run_blocks(const Problems<S>& P, const BatchedGWOptions& o, bool reference,
     std::atomic<Index> next{0};
 #pragma omp parallel num_threads(threads) reduction(+ : flops, converged)
     {
-      Blk B;
-      B.resize(n, m);
-      // Lanes that never receive a problem still compute: give them benign values.
+      // Each lane runs its own problem at its own pace: a lane whose inner Sinkhorn loop has
+      // stopped waits, and once half the lanes of a block wait (or none is sweeping) the
+      // waiting lanes make their outer transition together (plan update, stopping test,
+      // new node cost and kernel; finished problems are replaced by new ones). Every lane thus
+      // executes exactly the operation sequence of its problem solved alone. Two blocks per
+      // thread alternate so that one's division latency overlaps the other's work.
+      constexpr int G = 2;
+      using Lane = typename Blk::Lane;
+      std::array<Blk, G> Bs;
+      Index idx[G][W];
+      Lane icount[G], wait[G], fresh[G];
       auto zero = [](auto& store) {
         for (auto& x : store) x.setZero();
       };
-      zero(B.Cs);
-      zero(B.Ct);
-      zero(B.K);
-      zero(B.X);
-      zero(B.L);
-      zero(B.cs);
-      zero(B.ct);
-      for (auto& x : B.T) x.setConstant(S(1) / S(n * m));
-      for (auto& x : B.a) x.setConstant(S(1) / S(n));
-      for (auto& x : B.b) x.setConstant(S(1) / S(m));
-      B.valid.setZero();
-      B.outer_active.setZero();
-      B.bad.setZero();
-      B.outer_count.setZero();
-      Index idx[W];
-      auto refill = [&](int l) {
+      auto refill = [&](int g, int l) {
+        Blk& B = Bs[std::size_t(g)];
         const Index i = next.fetch_add(1);
         if (i < P.count) {
           load_lane(B, P, l, i);
-          idx[l] = i;
+          idx[g][l] = i;
+          wait[g][l] = S(1);
+          fresh[g][l] = S(1);
         } else {
-          idx[l] = -1;
+          idx[g][l] = -1;
           B.valid[l] = S(0);
           B.outer_active[l] = S(0);
+          wait[g][l] = S(0);
+          fresh[g][l] = S(0);
         }
+        B.inner_active[l] = S(0);
       };
-      for (int l = 0; l < W; ++l) refill(l);
-      while ((B.outer_active > S(0)).any()) {
-        node_cost(B);
-        kernel(B, o);
-        {
-          const typename Blk::Lane keep = S(1) - B.outer_active;
-          for (auto& x : B.a) x = B.outer_active * (S(1) / S(n)) + keep * x;
-        }
-        B.inner_active = B.outer_active;
-        flops += fm.cost + fm.kern;
-        bool any_inner = true;
-        for (int s = 0; s < o.inner_iter && any_inner; ++s) {
-          sweep(B, B.inner_active, reference);
-          flops += fm.sweep;
-          any_inner = false;
+      for (int g = 0; g < G; ++g) {
+        Blk& B = Bs[std::size_t(g)];
+        B.resize(n, m);
+        // Lanes without a problem still compute: give them benign values.
+        zero(B.Cs);
+        zero(B.Ct);
+        zero(B.K);
+        zero(B.X);
+        zero(B.L);
+        zero(B.cs);
+        zero(B.ct);
+        for (auto& x : B.T) x.setConstant(S(1) / S(n * m));
+        for (auto& x : B.a) x.setConstant(S(1) / S(n));
+        for (auto& x : B.b) x.setConstant(S(1) / S(m));
+        B.valid.setZero();
+        B.outer_active.setZero();
+        B.inner_active.setZero();
+        B.bad.setZero();
+        B.err.setZero();
+        B.outer_count.setZero();
+        icount[g].setZero();
+        for (int l = 0; l < W; ++l) refill(g, l);
+      }
+      // Outer transition of the waiting lanes of block g.
+      auto transition = [&](int g) {
+        Blk& B = Bs[std::size_t(g)];
+        const Lane upd = wait[g] - fresh[g];  // lanes that finished an inner loop
+        if ((upd > S(0)).any()) {
+          update_plan(B, upd);
+          flops += fm.plan;
+          B.outer_count += (upd > S(0)).template cast<int>();
           for (int l = 0; l < W; ++l) {
-            if (!(B.err[l] > S(o.inner_tol))) B.inner_active[l] = S(0);
-            any_inner |= B.inner_active[l] > S(0);
+            if (upd[l] == S(0)) continue;
+            const bool bad = !reference && B.bad[l] > S(0);
+            const bool done = B.err[l] <= S(o.outer_tol);
+            if (!bad && !done && B.outer_count[l] < o.outer_iter) continue;
+            const Index i = idx[g][l];
+            const double v = lane_value(B, l, o.exact_value);
+            flops += fm.value / W;
+            res.values[i] = S(v);
+            res.outer_iterations[i] = B.outer_count[l];
+            if (bad || !std::isfinite(v)) fallback[std::size_t(i)] = 1;
+            else if (done) ++converged;
+            refill(g, l);
           }
         }
-        update_plan(B, B.outer_active);
-        flops += fm.plan;
-        B.outer_count += (B.outer_active > S(0)).template cast<int>();
-        for (int l = 0; l < W; ++l) {
-          if (B.outer_active[l] == S(0)) continue;
-          const bool bad = !reference && B.bad[l] > S(0);
-          const bool done = B.err[l] <= S(o.outer_tol);
-          if (!bad && !done && B.outer_count[l] < o.outer_iter) continue;
-          const Index i = idx[l];
-          const double v = lane_value(B, l, o.exact_value);
-          flops += fm.value / W;
-          res.values[i] = S(v);
-          res.outer_iterations[i] = B.outer_count[l];
-          if (bad || !std::isfinite(v)) fallback[std::size_t(i)] = 1;
-          else if (done) ++converged;
-          refill(l);
+        if (!(wait[g] > S(0)).any()) return;
+        node_cost(B);
+        kernel_masked(B, o, wait[g]);
+        const Lane keep = S(1) - wait[g];
+        for (auto& x : B.a) x = wait[g] * (S(1) / S(n)) + keep * x;
+        flops += fm.cost + fm.kern;
+        B.inner_active += wait[g];
+        icount[g] *= keep;
+        wait[g].setZero();
+        fresh[g].setZero();
+      };
+      for (int g = 0; g < G; ++g) transition(g);
+      for (;;) {
+        bool live = false;
+        for (int g = 0; g < G; ++g) {
+          Blk& B = Bs[std::size_t(g)];
+          int sweeping = int(B.inner_active.sum()), waiting = int(wait[g].sum());
+          if (sweeping == 0 && waiting == 0) continue;
+          live = true;
+          if (sweeping > 0) {
+            sweep(B, B.inner_active, reference);
+            flops += fm.sweep;
+            icount[g] += B.inner_active;
+            const Lane cont = B.inner_active * gt_mask(B.err, S(o.inner_tol)) * lt_mask(icount[g], S(o.inner_iter));
+            wait[g] += B.inner_active - cont;
+            B.inner_active = cont;
+            sweeping = int(cont.sum());
+            waiting = int(wait[g].sum());
+          }
+          if (waiting > 0 && (sweeping == 0 || 2 * waiting >= W)) transition(g);
         }
+        if (!live) break;
       }
     }
   } else {
