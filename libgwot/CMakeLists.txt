@@ -18,25 +18,47 @@ set(GWOT_SOURCES
   src/graph_set.cpp
 )
 
-add_library(gwot ${GWOT_SOURCES})
+# One set of position-independent objects, linked into both a shared and a static library:
+#   gwot::gwot        the shared library (libgwot.so)
+#   gwot::gwot_static the static library (libgwot.a)
+add_library(gwot_objects OBJECT ${GWOT_SOURCES})
+set_target_properties(gwot_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(gwot_objects PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_compile_features(gwot_objects PUBLIC cxx_std_20)
+# Eigen decides how it allocates (and frees) dynamic matrices from EIGEN_MAX_ALIGN_BYTES, which
+# depends on the instruction set a file is compiled for. A libgwot built with -march=native
+# (AVX-512: 64) and a consumer built without it (16) would free each other's buffers with the
+# wrong allocator. Fix the value for the library and every consumer (PUBLIC), for any ISA.
+target_compile_definitions(gwot_objects PUBLIC EIGEN_MAX_ALIGN_BYTES=64)
+target_link_libraries(gwot_objects PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX SuiteSparse::cholmod
+  PRIVATE gwot_build_flags)
+
+add_library(gwot SHARED $<TARGET_OBJECTS:gwot_objects>)
+add_library(gwot_static STATIC $<TARGET_OBJECTS:gwot_objects>)
 add_library(gwot::gwot ALIAS gwot)
-target_include_directories(gwot PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(gwot PUBLIC cxx_std_20)
-target_link_libraries(gwot
-  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE $<BUILD_INTERFACE:gwot_build_flags> SuiteSparse::cholmod)
-set_target_properties(gwot PROPERTIES
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+add_library(gwot::gwot_static ALIAS gwot_static)
+foreach(t gwot gwot_static)
+  target_include_directories(${t} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${t} PUBLIC cxx_std_20)
+  target_compile_definitions(${t} PUBLIC EIGEN_MAX_ALIGN_BYTES=64)
+  target_link_libraries(${t} PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+  # Sanitizer runtimes must reach the final link of anything built in this tree.
+  target_link_libraries(${t} PRIVATE $<BUILD_INTERFACE:gwot_build_flags>)
+endforeach()
+target_link_libraries(gwot PRIVATE SuiteSparse::cholmod)
+target_link_libraries(gwot_static PUBLIC $<BUILD_INTERFACE:SuiteSparse::cholmod> $<INSTALL_INTERFACE:SuiteSparse::cholmod>)
+set_target_properties(gwot PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  EXPORT_NAME gwot)
+set_target_properties(gwot_static PROPERTIES OUTPUT_NAME gwot EXPORT_NAME gwot_static
   POSITION_INDEPENDENT_CODE ON)
 
 # Installation: headers, library, and a CMake package so other projects can
 #   find_package(gwot 0.1 CONFIG REQUIRED)  and  target_link_libraries(app PRIVATE gwot::gwot)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-set_target_properties(gwot PROPERTIES EXPORT_NAME gwot)
-install(TARGETS gwot EXPORT gwotTargets
+install(TARGETS gwot gwot_static EXPORT gwotTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
@@ -52,3 +74,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gwotConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/gwotConfigVersion.cmake
   ${PROJECT_SOURCE_DIR}/cmake/FindSuiteSparse.cmake
   DESTINATION ${GWOT_CMAKE_DIR})
+
+# pkg-config: `pkg-config --cflags --libs gwot`
+configure_file(${PROJECT_SOURCE_DIR}/cmake/gwot.pc.in ${CMAKE_CURRENT_BINARY_DIR}/gwot.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gwot.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

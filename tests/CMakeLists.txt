@@ -32,3 +32,10 @@ function(gwot_add_python_bindings_test)
   endif()
 endfunction()
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL gwot_add_python_bindings_test)
+
+# Install into a temporary prefix and build every example against the installed package.
+if(NOT GWOT_SANITIZE)
+  add_test(NAME install_and_examples
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_examples.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_and_examples PROPERTIES TIMEOUT 900)
+endif()
