@@ -19,6 +19,7 @@ GromovResult<S> entropic_loop(const char* fn, const detail::GWObjective<S>& obj,
   const S eps = S(epsilon);
   Matrix<S> T = G0.size() ? Matrix<S>(G0) : Matrix<S>(in.p * in.q.transpose() / S(in.mass));
   Matrix<S> T_prev, cost, tmp;
+  detail::SinkhornWorkspace<S> ws;
   std::vector<Matrix<S>> H(np);
   SinkhornOptions so = opt.sinkhorn;
   Vector<S> warm;
@@ -43,19 +44,21 @@ GromovResult<S> entropic_loop(const char* fn, const detail::GWObjective<S>& obj,
       // cost - eps log T_k; zero entries of T_k stay zero (+inf cost).
       cost.array() -= eps * (T.array() > S(0)).select(T.array().log(), ninf_log);
     }
+    // The previous plan's storage becomes the output buffer of this projection.
+    ws.plan.swap(T_prev);
     auto r = detail::sinkhorn_unchecked<S>(in.p.data(), in.q.data(), in.mass, cost, eps, so,
-                                           warm.size() ? &warm : nullptr);
+                                           warm.size() ? &warm : nullptr, &ws);
     inner += r.iterations;
     if (r.status == Status::NumericalFailure) {
       ++inner_failures;
-      if (!r.plan.allFinite()) {
+      if (!ws.plan.allFinite()) {
         res.status = Status::NumericalFailure;
         res.iterations = cpt;
         break;
       }
     }
     T_prev.swap(T);
-    T = std::move(r.plan);
+    T.swap(ws.plan);
     res.u = std::move(r.f);
     res.v = std::move(r.g);
     if (opt.warm_start_duals) warm = std::move(r.log_u);

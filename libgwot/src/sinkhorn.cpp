@@ -291,7 +291,8 @@ namespace detail {
 
 template <class S>
 SinkhornResult<S> sinkhorn_unchecked(const S* a, const S* b, double sa, MatrixCRef<S> M, S reg,
-                                     const SinkhornOptions& opt, const Vector<S>* warm) {
+                                     const SinkhornOptions& opt, const Vector<S>* warm,
+                                     SinkhornWorkspace<S>* workspace) {
   const Index n = M.rows(), m = M.cols();
   // Extremes over the finite entries: internal callers (proximal GW) pass +inf for pairs
   // whose kernel is exactly zero.
@@ -320,7 +321,8 @@ SinkhornResult<S> sinkhorn_unchecked(const S* a, const S* b, double sa, MatrixCR
   Vector<S> lu0 = warm ? *warm : Vector<S>(Vector<S>::Zero(n));
   SinkhornResult<S> res;
   RunState<S> st;
-  Matrix<S> K;  // kernel mode: exp(-(M - min M) / reg)
+  Matrix<S> K_local;  // kernel mode: exp(-(M - min M) / reg)
+  Matrix<S>& K = workspace ? workspace->K : K_local;
   std::string note;
   if (method == SinkhornMethod::Kernel) {
     st = run_kernel(P, reg, warm, opt.max_iter, opt.tol, K);
@@ -328,7 +330,7 @@ SinkhornResult<S> sinkhorn_unchecked(const S* a, const S* b, double sa, MatrixCR
       // Resume in the log domain from the last finite iterate, with the remaining budget.
       const int used = st.iterations;
       note = st.note + "; resumed in the log domain";
-      K.resize(0, 0);
+      if (!workspace) K.resize(0, 0);
       Vector<S> lu = st.log_u.allFinite() ? st.log_u : lu0;
       st = run_log(P, reg, std::move(lu), std::max(1, opt.max_iter - used), opt.tol);
       st.iterations += used;
@@ -351,7 +353,8 @@ SinkhornResult<S> sinkhorn_unchecked(const S* a, const S* b, double sa, MatrixCR
   res.g = res.log_v * reg;
 
   const detail::PlanSummary sum =
-      detail::form_plan(M, reg, res.log_u, res.log_v, opt.compute_plan ? &res.plan : nullptr, P.threads);
+      detail::form_plan(M, reg, res.log_u, res.log_v,
+                        opt.compute_plan ? (workspace ? &workspace->plan : &res.plan) : nullptr, P.threads);
   res.transport_cost = sum.transport_cost;
   // sum T log T = sum_i r_i log_u_i + sum_j c_j log_v_j - <T, M> / reg, zero-mass rows skipped.
   res.objective = double(reg) * sum.potential_term;
@@ -367,10 +370,10 @@ SinkhornResult<S> sinkhorn_unchecked(const S* a, const S* b, double sa, MatrixCR
 
 template SinkhornResult<double> sinkhorn_unchecked<double>(const double*, const double*, double,
                                                            MatrixCRef<double>, double,
-                                                           const SinkhornOptions&, const Vector<double>*);
+                                                           const SinkhornOptions&, const Vector<double>*, SinkhornWorkspace<double>*);
 template SinkhornResult<float> sinkhorn_unchecked<float>(const float*, const float*, double,
                                                          MatrixCRef<float>, float,
-                                                         const SinkhornOptions&, const Vector<float>*);
+                                                         const SinkhornOptions&, const Vector<float>*, SinkhornWorkspace<float>*);
 
 }  // namespace detail
 

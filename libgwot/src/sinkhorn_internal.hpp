@@ -6,9 +6,18 @@
 
 namespace gwot::detail {
 
+/// Buffers a caller solving many problems of one size keeps between calls, so that no n x m
+/// matrix is allocated (and page-faulted) per call.
+template <class S>
+struct SinkhornWorkspace {
+  Matrix<S> K;     ///< kernel-mode scratch
+  Matrix<S> plan;  ///< when the workspace is given, the plan is written here (not in the result)
+};
+
 /// a, b: histograms of sizes M.rows(), M.cols(), already validated, total mass sa.
 template <class S>
 SinkhornResult<S> sinkhorn_unchecked(const S* a, const S* b, double sa, MatrixCRef<S> M, S reg,
-                                     const SinkhornOptions& opt, const Vector<S>* warm_log_u);
+                                     const SinkhornOptions& opt, const Vector<S>* warm_log_u,
+                                     SinkhornWorkspace<S>* workspace = nullptr);
 
 }  // namespace gwot::detail
