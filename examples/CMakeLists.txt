@@ -3,3 +3,4 @@
 add_subdirectory(sinkhorn_point_clouds)
 add_subdirectory(assignment)
 add_subdirectory(graph_matching)
+add_subdirectory(graph_set)

@@ -439,3 +439,13 @@ TEST_CASE("invalid input names the argument") {
   CHECK(message_of([&] { gwot::entropic_gromov_wasserstein(C, C, p, p, 0.1, eo); }).find("sinkhorn.max_iter") != std::string::npos);
   CHECK(gwot::gw_distance(4.0) == doctest::Approx(1.0));
 }
+
+TEST_CASE("entropic GW ignores sinkhorn.compute_plan = false (the plan is the iterate)") {
+  const auto x = gaussian_points(6, 2, 2);
+  const Matrix<double> C = normalised_sq_dist(x);
+  auto o = entropic_options(EntropicSolver::PGD, 20);
+  o.sinkhorn.compute_plan = false;
+  const auto r = gwot::entropic_gromov_wasserstein(C, C, uniform(6), uniform(6), 0.05, o);
+  CHECK(r.plan.rows() == 6);
+  CHECK(r.plan.allFinite());
+}

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Gromov-Wasserstein, gwot against POT side by side in one process, identical problems.
+"""Exact OT and Gromov-Wasserstein, gwot against POT side by side in one process, identical problems.
 
 Entropic GW (PGD, square loss) and exact GW by conditional gradient, n = 100 .. 1000 (2000
 with --large). Structure matrices: normalised squared distances of 2-D and 3-D Gaussian
@@ -46,7 +46,16 @@ def main():
     warnings.filterwarnings("ignore")
     sizes = [int(s) for s in args.sizes.split(",")] + ([2000] if args.large else [])
     rng = np.random.default_rng(0)
-    ent, cg = [], []
+    ent, cg, lp = [], [], []
+    for n in sizes + ([2000] if not args.large else []):
+        x, y = rng.standard_normal((n, 2)), rng.standard_normal((n, 2)) + [1.0, 0.0]
+        M = ot.dist(x, y)
+        a = rng.uniform(0.5, 1.5, n); a /= a.sum()
+        b = rng.uniform(0.5, 1.5, n); b /= b.sum()
+        t_pot, (G_pot, l_pot) = best_time(lambda: ot.emd(a, b, M, log=True), args.reps)
+        t_gw, (G_gw, l_gw) = best_time(lambda: gwot.emd(a, b, M, log=True), args.reps)
+        lp.append((n, t_pot, t_gw, l_pot["cost"], l_gw["cost"]))
+        print(f"emd n={n}: POT {t_pot:.3f}s gwot {t_gw:.3f}s", flush=True)
     for n in sizes:
         C1, C2 = structure(rng, n, 2), structure(rng, n, 3)
         p = q = np.full(n, 1.0 / n)
@@ -80,6 +89,10 @@ def main():
              "|---|---|---|---|---|---|---|---|---|---|"]
     for n, tp, ta, td, da, dd, vp, vg in ent:
         lines.append(f"| {n} | {tp:.4f} | {ta:.4f} | {td:.4f} | {tp / ta:.1f}x | {tp / td:.1f}x | {da:.1e} | {dd:.1e} | {vp:.8g} | {vg:.8g} |")
+    lines += ["", "Exact OT (network simplex; 2-D Gaussian clouds, squared Euclidean cost, random weights):", "",
+              "| n | POT ot.emd (s) | gwot.emd (s) | speed-up | cost POT | cost gwot |", "|---|---|---|---|---|---|"]
+    for n, tp, tg, cp, cg_ in lp:
+        lines.append(f"| {n} | {tp:.4f} | {tg:.4f} | {tp / tg:.1f}x | {cp:.12g} | {cg_:.12g} |")
     lines += ["", "Exact GW by conditional gradient (square loss, each to its own convergence):", "",
               "| n | POT (s) | gwot (s) | speed-up | POT iterations | gwot iterations | max abs plan diff | GW value POT | GW value gwot |",
               "|---|---|---|---|---|---|---|---|---|"]

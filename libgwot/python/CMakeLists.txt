@@ -34,6 +34,7 @@ set(GWOT_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
 # library; LTO would only slow the build down).
 pybind11_add_module(gwot_python MODULE NO_EXTRAS
   gwot_module.cpp
+  bind_batched.cpp
   bind_sinkhorn.cpp
   bind_assignment.cpp
   bind_emd.cpp
@@ -47,7 +48,7 @@ set_target_properties(gwot_python PROPERTIES
   GWOT_PYTHONPATH "${GWOT_PY_BUILD_DIR}")
 
 # The pure-Python part of the package, copied next to the extension at build time.
-set(GWOT_PY_SOURCES __init__.py _common.py _sinkhorn.py _emd.py _assignment.py _gromov.py)
+set(GWOT_PY_SOURCES __init__.py _common.py _sinkhorn.py _emd.py _assignment.py _gromov.py _batched.py)
 set(GWOT_PY_OUTPUTS "")
 foreach(f IN LISTS GWOT_PY_SOURCES)
   add_custom_command(OUTPUT "${GWOT_PY_PKG_DIR}/${f}"

@@ -57,5 +57,6 @@ void bind_sinkhorn(py::module_& m);
 void bind_assignment(py::module_& m);
 void bind_emd(py::module_& m);
 void bind_gromov(py::module_& m);
+void bind_batched(py::module_& m);
 
 }  // namespace gwot_py

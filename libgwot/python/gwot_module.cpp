@@ -26,4 +26,5 @@ PYBIND11_MODULE(_gwot, m) {
   gwot_py::bind_assignment(m);
   gwot_py::bind_emd(m);
   gwot_py::bind_gromov(m);
+  gwot_py::bind_batched(m);
 }

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <tuple>
 #include <type_traits>
 #include <cmath>
 #include <cstdio>
@@ -402,7 +403,7 @@ struct FlopModel {
 
 // The log-domain version of the same algorithm, for one problem (Safe-mode fallback).
 template <class S>
-std::pair<double, int> solve_log_domain(const S* Cs, const S* Ct, Index n, Index m, const BatchedGWOptions& o) {
+std::tuple<double, int, bool> solve_log_domain(const S* Cs, const S* Ct, Index n, Index m, const BatchedGWOptions& o) {
   using V = Eigen::ArrayXd;
   using Mx = Eigen::ArrayXXd;
   const double p = 1.0 / double(n), q = 1.0 / double(m), beta = o.beta;
@@ -424,6 +425,7 @@ std::pair<double, int> solve_log_domain(const S* Cs, const S* Ct, Index n, Index
     return std::isinf(mx) ? mx : mx + std::log((x - mx).exp().sum());
   };
   int it = 0;
+  bool converged = false;
   for (; it < o.outer_iter; ++it) {
     const Mx Lc = cost_of(T);
     Mx logK = -Lc / beta;
@@ -446,6 +448,7 @@ std::pair<double, int> solve_log_domain(const S* Cs, const S* Ct, Index n, Index
     T = Tn;
     if (err <= o.outer_tol) {
       ++it;
+      converged = true;
       break;
     }
   }
@@ -456,7 +459,7 @@ std::pair<double, int> solve_log_domain(const S* Cs, const S* Ct, Index n, Index
     v += -(cs * r).sum() + (r.matrix().transpose() * A.square().matrix() * r.matrix()).value() - (ct * c).sum() +
          (c.matrix().transpose() * Bm.square().matrix() * c.matrix()).value();
   }
-  return {v, it};
+  return {v, it, converged};
 }
 
 template <class S, int N, int M>
@@ -690,11 +693,11 @@ BatchedGWResult<S> solve(const char* fn, const GraphBatch<S>& src, const GraphBa
     for (Index i = 0; i < P.count; ++i) {
       if (!fallback[std::size_t(i)]) continue;
       const auto [s, t] = P.at(i);
-      const auto [v, its] = solve_log_domain(src.graph(s), tgt.graph(t), n, m, o);
+      const auto [v, its, ok] = solve_log_domain(src.graph(s), tgt.graph(t), n, m, o);
       res.values[i] = S(v);
       res.outer_iterations[i] = its;
       ++res.log_domain_fallbacks;
-      if (its < o.outer_iter) ++converged;
+      if (ok) ++converged;
     }
   }
   res.converged = converged;

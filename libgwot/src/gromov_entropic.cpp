@@ -22,6 +22,7 @@ GromovResult<S> entropic_loop(const char* fn, const detail::GWObjective<S>& obj,
   detail::SinkhornWorkspace<S> ws;
   std::vector<Matrix<S>> H(np);
   SinkhornOptions so = opt.sinkhorn;
+  so.compute_plan = true;  // the projection's plan is the next iterate
   Vector<S> warm;
   const double kernel_limit = so.kernel_range_limit > 0 ? so.kernel_range_limit : (sizeof(S) >= 8 ? 200.0 : 30.0);
   const S ninf_log = -std::numeric_limits<S>::infinity();

@@ -59,8 +59,8 @@ struct GromovOptions {
   Symmetry symmetry = Symmetry::Auto;
   /// Maximum number of conditional-gradient iterations (POT >= 0.9: 10000; POT 0.8.2: 200).
   int max_iter = 10000;
-  /// Stop when the relative or the absolute change of the objective is at most these (POT
-  /// tol_rel, tol_abs).
+  /// Stop when the relative or the absolute change of the objective is below these (strict, as
+  /// POT's tol_rel, tol_abs).
   double tol_rel = 1e-9;
   double tol_abs = 1e-9;
   /// Options of the exact OT sub-problems (POT numItermaxEmd = 100000).
@@ -87,8 +87,9 @@ struct EntropicGromovOptions {
   int max_iter = 1000;
   double tol = 1e-9;
   int check_every = 10;
-  /// Alternative stopping rule of the GWL / S-GWL code: stop when
-  /// ||T - T_prev||_1 / ||T_prev||_1 < relative_l1_tol, checked every iteration (0 = off).
+  /// Additional stopping rule of the GWL / S-GWL code: also stop when
+  /// ||T - T_prev||_1 / ||T_prev||_1 < relative_l1_tol, checked every iteration (0 = off); the
+  /// result's final_error then holds that relative change.
   double relative_l1_tol = 0.0;
   /// Inner Sinkhorn solver. Defaults are POT's (1000 iterations, tol 1e-9, checked every 10);
   /// for PPA, POT and Xu et al. suggest inner max_iter = 1. method Auto picks the log domain
@@ -118,7 +119,8 @@ struct GromovResult {
   double value = 0.0;
   double gw_part = 0.0;
   double linear_part = 0.0;
-  /// Objective after each iteration (CG: the value; entropic: GW(T) at each check).
+  /// Objective after each iteration (CG) or at each check (entropic): GW(T), or the fused
+  /// objective for fused problems.
   std::vector<double> history;
   /// Duals of the last linear sub-problem (CG: exact OT duals of the linearised cost;
   /// entropic: Sinkhorn potentials f, g of the last projection). Their centred versions are

@@ -78,8 +78,8 @@ struct SinkhornOptions {
 
 /// Optional warm start: log-scalings (POT's `warmstart=(log u, log v)` convention, so the
 /// potentials of a previous result can be passed back as they are). Empty vectors mean cold
-/// start (u = 1/n, v = 1/m). Only log_u is needed by the iteration (v is recomputed first);
-/// log_v, if given, must have size m and is used as the fallback when the run stops at once.
+/// start (u = 1/n, v = 1/m). Only log_u is used: the iteration recomputes v from u first;
+/// log_v is accepted (size m) so that POT-style (log_u, log_v) pairs can be passed as they are.
 template <class Scalar>
 struct SinkhornWarmStart {
   Vector<Scalar> log_u;

@@ -24,6 +24,7 @@ from ._gromov import (
     gw_tensor_product, gw_loss, gromov_gradients, gw_distance,
 )
 from . import _gromov as gromov  # ot.gromov-style namespace: gwot.gromov.gromov_wasserstein
+from ._batched import batched_gw, graph_set_discrepancy, dsp_metric
 
 __all__ = [
     "InvalidArgument", "__version__",
@@ -34,4 +35,5 @@ __all__ = [
     "entropic_gromov_wasserstein", "entropic_gromov_wasserstein2",
     "entropic_fused_gromov_wasserstein", "entropic_fused_gromov_wasserstein2",
     "gw_tensor_product", "gw_loss", "gromov_gradients", "gw_distance", "gromov",
+    "batched_gw", "graph_set_discrepancy", "dsp_metric",
 ]
