@@ -10,6 +10,7 @@
 
 #include "gwot/batched.hpp"
 #include "gwot/error.hpp"
+#include "test_util.hpp"
 #include "gwot/graph_set.hpp"
 
 using gwot::BatchedGWOptions;
@@ -304,14 +305,7 @@ TEST_CASE("d_sp metric: distinct distributions score higher than identical ones;
 TEST_CASE("batched and graph-set input validation") {
   const auto g = random_graphs(3, 4, 1);
   const GraphBatch<double> G{g.data(), 3, 4};
-  auto message_of = [](auto&& f) {
-    try {
-      f();
-    } catch (const gwot::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no exception");
-  };
+  using gwot::testing::message_of;
   CHECK(message_of([&] { gwot::batched_gw_all_pairs(GraphBatch<double>{g.data(), 1, 17}, G); }).find("between 1 and 16 nodes") != std::string::npos);
   std::vector<double> bad(g);
   bad[5] = NAN;

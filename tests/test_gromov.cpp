@@ -410,14 +410,7 @@ TEST_CASE("invalid input names the argument") {
   const auto x = gaussian_points(4, 2, 1);
   const Matrix<double> C = normalised_sq_dist(x);
   const auto p = uniform(4);
-  auto message_of = [](auto&& f) {
-    try {
-      f();
-    } catch (const gwot::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no exception");
-  };
+  using gwot::testing::message_of;
   CHECK(message_of([&] { gwot::gromov_wasserstein(Matrix<double>(C.leftCols(3)), C, p, p); }).find("'C1' must be square") != std::string::npos);
   CHECK(message_of([&] { gwot::gromov_wasserstein(C, C, uniform(3), p); }).find("'p' has size 3") != std::string::npos);
   CHECK(message_of([&] { gwot::gromov_wasserstein(C, C, p, Vector<double>(2 * p)); }).find("different total mass") != std::string::npos);

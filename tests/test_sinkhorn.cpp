@@ -236,14 +236,7 @@ TEST_CASE("invalid input names the argument") {
   const auto x = gaussian_points(5, 2, 7);
   Matrix<double> M = sq_distances(x, x);
   const auto a = uniform(5);
-  auto message_of = [](auto&& f) {
-    try {
-      f();
-    } catch (const gwot::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no exception");
-  };
+  using gwot::testing::message_of;
   Matrix<double> bad = M;
   bad(1, 2) = std::nan("");
   CHECK(message_of([&] { gwot::sinkhorn(a, a, bad, 1.0); }).find("'M' has a NaN entry at (1, 2)") != std::string::npos);

@@ -2,6 +2,9 @@
 #pragma once
 
 #include <random>
+#include <string>
+
+#include "gwot/error.hpp"
 
 #include "gwot/types.hpp"
 
@@ -28,6 +31,17 @@ inline Matrix<double> sq_distances(const Matrix<double>& x, const Matrix<double>
 template <class A, class B>
 double max_abs_diff(const A& x, const B& y) {
   return (x.template cast<double>() - y.template cast<double>()).cwiseAbs().maxCoeff();
+}
+
+/// The message of the gwot::invalid_argument that f() throws, or "no exception".
+template <class F>
+std::string message_of(F&& f) {
+  try {
+    f();
+  } catch (const gwot::invalid_argument& e) {
+    return std::string(e.what());
+  }
+  return std::string("no exception");
 }
 
 }  // namespace gwot::testing

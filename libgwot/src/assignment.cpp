@@ -76,8 +76,7 @@ void check_entries(const char* fn, const MatrixCRef<Scalar>& c, bool maximize) {
 template <class Scalar>
 AssignmentResult solve(const char* fn, const MatrixCRef<Scalar>& cost,
                        const AssignmentOptions& options) {
-  std::string why;
-  if (!options.is_valid(&why)) detail::throw_invalid(fn, why);
+  detail::validate_options(fn, options);
 
   const Index nr = cost.rows(), nc = cost.cols();
   const bool maximize = options.maximize;
@@ -211,10 +210,7 @@ bool AssignmentOptions::is_valid(std::string* why) const {
   return true;
 }
 
-void AssignmentOptions::validate() const {
-  std::string why;
-  if (!is_valid(&why)) detail::throw_invalid("AssignmentOptions", why);
-}
+void AssignmentOptions::validate() const { detail::validate_options("AssignmentOptions", *this); }
 
 std::vector<std::pair<Index, Index>> AssignmentResult::pairs() const {
   std::vector<std::pair<Index, Index>> out;

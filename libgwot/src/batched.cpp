@@ -36,10 +36,7 @@ bool BatchedGWOptions::is_valid(std::string* why) const {
   return true;
 }
 
-void BatchedGWOptions::validate() const {
-  std::string why;
-  if (!is_valid(&why)) detail::throw_invalid("BatchedGWOptions", why);
-}
+void BatchedGWOptions::validate() const { detail::validate_options("BatchedGWOptions", *this); }
 
 namespace {
 

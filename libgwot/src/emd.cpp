@@ -22,10 +22,7 @@ bool EmdOptions::is_valid(std::string* why) const {
   return true;
 }
 
-void EmdOptions::validate() const {
-  std::string why;
-  if (!is_valid(&why)) detail::throw_invalid("EmdOptions", why);
-}
+void EmdOptions::validate() const { detail::validate_options("EmdOptions", *this); }
 
 namespace {
 
@@ -54,7 +51,7 @@ struct EmdCore {
     if (a_given.size()) s_a = detail::require_histogram(fn, "a", a_given);
     if (b_given.size()) s_b = detail::require_histogram(fn, "b", b_given);
     if (a_given.size() && b_given.size())
-      detail::require_equal_mass(fn, "a", s_a, "b", s_b, opt.mass_tol);
+      detail::require_equal_mass(fn, "a", s_a, "b", s_b, detail::mass_tolerance<Scalar>(opt.mass_tol));
   }
 
   // Sets up the problem for an n x m cost matrix (a no-op when the sizes did not change).
@@ -71,7 +68,7 @@ struct EmdCore {
     b = b_given.size() ? b_given : Vector<double>(Vector<double>::Constant(m, 1.0 / double(m)));
     sa = a.sum();
     sb = b.sum();
-    detail::require_equal_mass(fn, "a", sa, "b", sb, opt.mass_tol);
+    detail::require_equal_mass(fn, "a", sa, "b", sb, detail::mass_tolerance<Scalar>(opt.mass_tol));
     rows.clear();
     cols.clear();
     for (Index i = 0; i < n; ++i)

@@ -69,10 +69,7 @@ bool GraphMatchingOptions::is_valid(std::string* why) const {
   return true;
 }
 
-void GraphMatchingOptions::validate() const {
-  std::string why;
-  if (!is_valid(&why)) detail::throw_invalid("GraphMatchingOptions", why);
-}
+void GraphMatchingOptions::validate() const { detail::validate_options("GraphMatchingOptions", *this); }
 
 GraphMatchingOptions gwl_reference_options() {
   GraphMatchingOptions o;

@@ -25,10 +25,7 @@ bool GraphSetOptions::is_valid(std::string* why) const {
   return true;
 }
 
-void GraphSetOptions::validate() const {
-  std::string why;
-  if (!is_valid(&why)) detail::throw_invalid("GraphSetOptions", why);
-}
+void GraphSetOptions::validate() const { detail::validate_options("GraphSetOptions", *this); }
 
 bool DspMetricOptions::is_valid(std::string* why) const {
   if (subset < 0) {
@@ -47,10 +44,7 @@ bool DspMetricOptions::is_valid(std::string* why) const {
   return true;
 }
 
-void DspMetricOptions::validate() const {
-  std::string why;
-  if (!is_valid(&why)) detail::throw_invalid("DspMetricOptions", why);
-}
+void DspMetricOptions::validate() const { detail::validate_options("DspMetricOptions", *this); }
 
 namespace {
 

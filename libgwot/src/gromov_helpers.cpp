@@ -31,10 +31,7 @@ bool GromovOptions::is_valid(std::string* why) const {
   return true;
 }
 
-void GromovOptions::validate() const {
-  std::string why;
-  if (!is_valid(&why)) detail::throw_invalid("GromovOptions", why);
-}
+void GromovOptions::validate() const { detail::validate_options("GromovOptions", *this); }
 
 bool EntropicGromovOptions::is_valid(std::string* why) const {
   auto fail = [&](const char* msg) {
@@ -55,10 +52,7 @@ bool EntropicGromovOptions::is_valid(std::string* why) const {
   return true;
 }
 
-void EntropicGromovOptions::validate() const {
-  std::string why;
-  if (!is_valid(&why)) detail::throw_invalid("EntropicGromovOptions", why);
-}
+void EntropicGromovOptions::validate() const { detail::validate_options("EntropicGromovOptions", *this); }
 
 namespace detail {
 
@@ -187,7 +181,7 @@ GWInputs<S> check_dense_inputs(const char* fn, const MatrixCRef<S>& C1, const Ma
   in.q = resolve_weights<S>(fn, "q", q, C2.rows(), "the size of C2");
   in.mass = require_histogram(fn, "p", in.p);
   const double mq = require_histogram(fn, "q", in.q);
-  require_equal_mass(fn, "p", in.mass, "q", mq, mass_tol);
+  require_equal_mass(fn, "p", in.mass, "q", mq, mass_tolerance<S>(mass_tol));
   return in;
 }
 
@@ -209,7 +203,7 @@ GWInputs<S> check_sparse_inputs(const char* fn, const SparseMatrix<S>& C1, const
   in.q = resolve_weights<S>(fn, "q", q, C2.rows(), "the size of C2");
   in.mass = require_histogram(fn, "p", in.p);
   const double mq = require_histogram(fn, "q", in.q);
-  require_equal_mass(fn, "p", in.mass, "q", mq, mass_tol);
+  require_equal_mass(fn, "p", in.mass, "q", mq, mass_tolerance<S>(mass_tol));
   return in;
 }
 

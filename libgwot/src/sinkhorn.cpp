@@ -49,10 +49,7 @@ bool SinkhornOptions::is_valid(std::string* why) const {
   return true;
 }
 
-void SinkhornOptions::validate() const {
-  std::string why;
-  if (!is_valid(&why)) detail::throw_invalid("SinkhornOptions", why);
-}
+void SinkhornOptions::validate() const { detail::validate_options("SinkhornOptions", *this); }
 
 namespace {
 
@@ -271,7 +268,7 @@ SinkhornResult<S> solve(const char* fn, VectorCRef<S> a_in, VectorCRef<S> b_in, 
   const Eigen::Map<const Vector<S>> av(a, n), bv(b, m);
   const double sa = detail::require_histogram(fn, "a", av);
   const double sb = detail::require_histogram(fn, "b", bv);
-  detail::require_equal_mass(fn, "a", sa, "b", sb, opt.mass_tol);
+  detail::require_equal_mass(fn, "a", sa, "b", sb, detail::mass_tolerance<S>(opt.mass_tol));
   detail::require_finite(fn, "M", M);
   if (ws.log_u.size() != 0) {
     detail::require_size(fn, "warm_start.log_u", ws.log_u.size(), n, "the number of rows of M");

@@ -3,7 +3,9 @@
 // argument to fix.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "gwot/error.hpp"
@@ -55,7 +57,21 @@ double require_histogram(const char* function, const char* arg,
 void require_equal_mass(const char* function, const char* arg_a, double sum_a, const char* arg_b,
                         double sum_b, double rel_tol);
 
+/// The mass tolerance actually applied for inputs of type S: never below 100 ulps of S, since
+/// weights normalised in float already differ by that much after rounding.
+template <class S>
+double mass_tolerance(double requested) {
+  return std::max(requested, 100.0 * double(std::numeric_limits<S>::epsilon()));
+}
+
 void require_size(const char* function, const char* arg, Index actual, Index expected,
                   const char* what);
+
+/// The body of every Options::validate(): throws with the reason is_valid() gives.
+template <class Options>
+void validate_options(const char* name, const Options& options) {
+  std::string why;
+  if (!options.is_valid(&why)) throw_invalid(name, why);
+}
 
 }  // namespace gwot::detail

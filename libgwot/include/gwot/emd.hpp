@@ -27,7 +27,7 @@ struct EmdOptions {
   /// Maximum number of simplex pivots (POT numItermax = 100000 by default; 0 = no limit).
   Index max_iter = 100000;
   /// Relative tolerance on |sum a - sum b| / max(sum a, sum b); larger mismatches are invalid
-  /// input (POT check_marginals).
+  /// input (POT check_marginals; never below 100 ulps of the scalar type).
   double mass_tol = 1e-6;
   /// The duals are unique only up to a constant c (u + c, v - c). As POT's center_dual
   /// (ot.lp.center_ot_dual): choose c so that a . u == b . v.

@@ -67,7 +67,8 @@ struct GromovOptions {
   EmdOptions emd = {};
   /// Reuse the network-simplex basis between iterations (same result, fewer pivots).
   bool warm_start_emd = true;
-  /// Relative tolerance on |sum p - sum q| and of the start plan's marginals.
+  /// Relative tolerance on |sum p - sum q| and of the start plan's marginals (never below 100
+  /// ulps of the scalar type: 1.2e-5 for float).
   double mass_tol = 1e-6;
   /// Record the objective after every iteration in the result's history.
   bool record_history = true;
@@ -99,6 +100,7 @@ struct EntropicGromovOptions {
   /// warmstart; the GWL code always does this for PPA). Changes the inner iterates only, not
   /// the fixed points.
   bool warm_start_duals = true;
+  /// Relative tolerance on |sum p - sum q| (never below 100 ulps of the scalar type).
   double mass_tol = 1e-6;
   bool record_history = true;
 

@@ -51,7 +51,7 @@ struct SinkhornOptions {
   int check_every = 10;
   MarginalNorm norm = MarginalNorm::L2;
   /// Relative tolerance on |sum a - sum b| / max(sum a, sum b); larger mismatches are
-  /// rejected as invalid input.
+  /// rejected as invalid input (never below 100 ulps of the scalar type: 1.2e-5 for float).
   double mass_tol = 1e-6;
   /// Auto picks Kernel when (max M - min M) / reg <= this bound (0 = a bound derived from the
   /// scalar type: 200 for double, 30 for float).
