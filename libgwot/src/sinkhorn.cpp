@@ -90,6 +90,7 @@ struct RunState {
   int iterations = 0;
   double error = std::numeric_limits<double>::infinity();
   Vector<S> log_u, log_v;  // true log-scalings for exp(-M/reg)
+  Vector<S> u, v;          // kernel mode: the scalings of K itself (plan = diag(u) K diag(v))
   std::string note;
 };
 
@@ -152,6 +153,8 @@ RunState<S> run_kernel(const Problem<S>& P, S reg, const Vector<S>* warm_log_u, 
     }
   }
   save(u, v);
+  st.u = std::move(u);
+  st.v = std::move(v);
   return st;
 }
 
@@ -349,9 +352,18 @@ SinkhornResult<S> sinkhorn_unchecked(const S* a, const S* b, double sa, MatrixCR
   res.f = res.log_u * reg;
   res.g = res.log_v * reg;
 
+  Matrix<S>* plan_out = opt.compute_plan ? (workspace ? &workspace->plan : &res.plan) : nullptr;
+  // A kernel-mode run that ended in kernel mode has K in hand: the plan is diag(u) K diag(v),
+  // products only (the log-potential formula costs one exp per entry).
+  const bool from_kernel = method == SinkhornMethod::Kernel && st.u.size() == n && K.rows() == n;
+  if (from_kernel && plan_out && !workspace) {
+    *plan_out = std::move(K);  // scaled in place
+    K.resize(0, 0);
+  }
   const detail::PlanSummary sum =
-      detail::form_plan(M, reg, res.log_u, res.log_v,
-                        opt.compute_plan ? (workspace ? &workspace->plan : &res.plan) : nullptr, P.threads);
+      from_kernel ? detail::form_plan_kernel(M, from_kernel && plan_out && !workspace ? *plan_out : K, st.u, st.v,
+                                             res.log_u, res.log_v, plan_out, P.threads)
+                  : detail::form_plan(M, reg, res.log_u, res.log_v, plan_out, P.threads);
   res.transport_cost = sum.transport_cost;
   // sum T log T = sum_i r_i log_u_i + sum_j c_j log_v_j - <T, M> / reg, zero-mass rows skipped.
   res.objective = double(reg) * sum.potential_term;

@@ -113,7 +113,20 @@ bool kernel_fused_pass(const Matrix<S>& K, const S* a, const Vector<S>& v, Vecto
   for_row_blocks(K.rows(), threads, [&](Index b, Index e, int t) {
     auto& loc = acc.buf[std::size_t(t)];
     int my_bad = 0;
-    for (Index i = b; i < e; ++i) {
+    // Two rows at a time: two independent memory streams keep more loads in flight, and the
+    // accumulator is read and written once per pair of rows.
+    Index i = b;
+    for (; i + 1 < e; i += 2) {
+      const auto K0 = K.row(i), K1 = K.row(i + 1);
+      const S r0 = K0.dot(v.transpose()), r1 = K1.dot(v.transpose());
+      const S u0 = a[i] == S(0) ? S(0) : a[i] / r0;
+      const S u1 = a[i + 1] == S(0) ? S(0) : a[i + 1] / r1;
+      if ((a[i] != S(0) && !(r0 > S(0))) || (a[i + 1] != S(0) && !(r1 > S(0)))) my_bad = 1;
+      u[i] = u0;
+      u[i + 1] = u1;
+      loc.noalias() += u0 * K0.transpose() + u1 * K1.transpose();
+    }
+    for (; i < e; ++i) {
       if (a[i] == S(0)) {
         u[i] = S(0);
         continue;
@@ -222,6 +235,43 @@ PlanSummary form_plan(const MatrixCRef<S>& M, S reg, const Vector<S>& lu, const 
         c += double((t * M.row(i).transpose().array()).sum());
         loc.array() += t;
       }
+      if (plan) plan->row(i) = t.matrix().transpose();
+    }
+    cost[std::size_t(th)] = c;
+    rowterm[std::size_t(th)] = rt;
+  });
+  Vector<S> colsum;
+  acc.sum_into(colsum);
+  PlanSummary s;
+  for (std::size_t t = 0; t < cost.size(); ++t) {
+    s.transport_cost += cost[t];
+    s.potential_term += rowterm[t];
+  }
+  for (Index j = 0; j < m; ++j)
+    if (colsum[j] > 0) s.potential_term += double(colsum[j]) * double(lv[j]);
+  return s;
+}
+
+/// Kernel-mode plan T = diag(u) K diag(v) and its summary. K may alias *plan (scaled in place).
+template <class S>
+PlanSummary form_plan_kernel(const MatrixCRef<S>& M, const Matrix<S>& K, const Vector<S>& u, const Vector<S>& v,
+                             const Vector<S>& lu, const Vector<S>& lv, Matrix<S>* plan, int threads) {
+  const Index n = M.rows(), m = M.cols();
+  if (plan && plan != &K) plan->resize(n, m);
+  ColumnAccumulator<S> acc(m, threads);
+  LogRowScratch<S> scratch(m, threads);
+  acc.fill(S(0));
+  std::vector<double> cost(std::size_t(std::max(threads, 1)), 0.0), rowterm(cost.size(), 0.0);
+  for_row_blocks(n, threads, [&](Index b, Index e, int th) {
+    auto& loc = acc.buf[std::size_t(th)];
+    auto& t = scratch.buf[std::size_t(th)];
+    double c = 0, rt = 0;
+    for (Index i = b; i < e; ++i) {
+      t = u[i] * K.row(i).transpose().array() * v.array();
+      const double r = double(t.sum());
+      if (r > 0) rt += r * double(lu[i]);
+      c += double((t * M.row(i).transpose().array()).sum());
+      loc.array() += t;
       if (plan) plan->row(i) = t.matrix().transpose();
     }
     cost[std::size_t(th)] = c;
