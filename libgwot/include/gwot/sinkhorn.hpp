@@ -68,7 +68,7 @@ struct SinkhornOptions {
   /// OpenMP threads (0 = OpenMP's default); problems with n * m below parallel_min_entries
   /// run on one thread.
   int num_threads = 0;
-  Index parallel_min_entries = 1 << 16;
+  Index parallel_min_entries = 1 << 14;
   /// Form the n x m plan in the result (the potentials are always returned).
   bool compute_plan = true;
 
