@@ -78,3 +78,8 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gwotConfig.cmake
 # pkg-config: `pkg-config --cflags --libs gwot`
 configure_file(${PROJECT_SOURCE_DIR}/cmake/gwot.pc.in ${CMAKE_CURRENT_BINARY_DIR}/gwot.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gwot.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# Installed binaries should run on any x86-64: say so when this build is tuned for this CPU.
+if(GWOT_NATIVE)
+  install(CODE "message(WARNING \"gwot was built with GWOT_NATIVE=ON (-march=native): the installed library runs only on CPUs like this one. Use the 'package' preset (GWOT_NATIVE=OFF) for an installation meant for other machines.\")")
+endif()
