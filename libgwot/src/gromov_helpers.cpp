@@ -1,6 +1,9 @@
 // GW objective pieces shared by the CG and entropic solvers, input checks, options, helpers
 // and gradients (see gwot/gromov.hpp and gromov_objective.hpp).
 #include <cmath>
+#include <random>
+
+#include <Eigen/QR>
 #include <string>
 
 #include "gromov_objective.hpp"
@@ -63,8 +66,20 @@ void GWPart<S>::product(const Matrix<S>& T, Matrix<S>& out, Matrix<S>& tmp) cons
   tmp.resize(nn, mm);
   out.resize(nn, mm);
   if (!sparse) {
-    tmp.noalias() = T * H2T;
-    out.noalias() = H1 * tmp;
+    if (low_rank1 && low_rank2) {
+      const Matrix<S> X = V1.transpose() * T;                  // r1 x m
+      const Matrix<S> Y = (X * U2) * V2.transpose();           // r1 x m
+      out.noalias() = U1 * Y;
+    } else if (low_rank1) {
+      const Matrix<S> X = (V1.transpose() * T) * H2T;          // r1 x m
+      out.noalias() = U1 * X;
+    } else if (low_rank2) {
+      const Matrix<S> W = H1 * (T * U2);                       // n x r2
+      out.noalias() = W * V2.transpose();
+    } else {
+      tmp.noalias() = T * H2T;
+      out.noalias() = H1 * tmp;
+    }
     return;
   }
   // tmp = T * S2T, row by row: tmp(i, :) = sum_l T(i, l) S2T(l, :).
@@ -94,8 +109,20 @@ void GWPart<S>::product_flow(const std::vector<FlowEntry<S>>& flow, Matrix<S>& o
   tmp.setZero(nn, mm);
   out.resize(nn, mm);
   if (!sparse) {
-    for (const auto& e : flow) tmp.row(e.i).noalias() += e.mass * H2T.row(e.j);
-    out.noalias() = H1 * tmp;
+    if (low_rank2) {
+      // G H2T = (G U2) V2^T with G sparse
+      Matrix<S> GU = Matrix<S>::Zero(nn, U2.cols());
+      for (const auto& e : flow) GU.row(e.i).noalias() += e.mass * U2.row(e.j);
+      tmp.noalias() = GU * V2.transpose();
+    } else {
+      for (const auto& e : flow) tmp.row(e.i).noalias() += e.mass * H2T.row(e.j);
+    }
+    if (low_rank1) {
+      const Matrix<S> X = V1.transpose() * tmp;
+      out.noalias() = U1 * X;
+    } else {
+      out.noalias() = H1 * tmp;
+    }
     return;
   }
   for (const auto& e : flow)
@@ -245,6 +272,34 @@ static bool sparse_symmetric(const SparseMatrix<S>& C) {
   return true;
 }
 
+// H = U V^T exactly (relative Frobenius residual below 1e-12 in double, 1e-6 in float) with
+// at most n / 8 columns, found by a randomized range finder with a fixed seed; false when H
+// is not of low rank (the dense products are used then).
+template <class S>
+static bool low_rank_factor(const Matrix<S>& H, Matrix<S>& U, Matrix<S>& V) {
+  const Index n = H.rows();
+  const Index k = std::min<Index>(24, n / 8);
+  // The test holds a double copy of H and of the residual: skip it for very large matrices.
+  if (k < 4 || n > 8192) return false;
+  const Matrix<double> A = H.template cast<double>();
+  std::mt19937 rng(12345);
+  std::normal_distribution<double> N(0.0, 1.0);
+  Matrix<double> Omega(A.cols(), k);
+  for (Index i = 0; i < Omega.rows(); ++i)
+    for (Index j = 0; j < k; ++j) Omega(i, j) = N(rng);
+  const Matrix<double> Y = A * Omega;
+  Eigen::HouseholderQR<Matrix<double>> qr(Y);
+  const Matrix<double> Q = qr.householderQ() * Matrix<double>::Identity(n, k);
+  const Matrix<double> B = Q.transpose() * A;  // k x n
+  const double norm = A.norm();
+  const double resid = (A - Q * B).norm();
+  const double tol = sizeof(S) >= 8 ? 1e-12 : 1e-6;
+  if (!(resid <= tol * norm)) return false;
+  U = Q.template cast<S>();
+  V = B.transpose().template cast<S>();
+  return true;
+}
+
 template <class S>
 static GWPart<S> dense_part(const MatrixCRef<S>& C1, const MatrixCRef<S>& C2, const Vector<S>& p,
                             const Vector<S>& q, GWLoss loss, bool transposed) {
@@ -265,6 +320,8 @@ static GWPart<S> dense_part(const MatrixCRef<S>& C1, const MatrixCRef<S>& C2, co
   }
   P.c1 = P.F1 * p;
   P.c2 = P.F2 * q;
+  P.low_rank1 = low_rank_factor(P.H1, P.U1, P.V1);
+  P.low_rank2 = low_rank_factor(P.H2T, P.U2, P.V2);
   return P;
 }
 

@@ -21,6 +21,10 @@ struct GWPart {
   Matrix<S> F1, F2;            // dense: f1(C1), f2(C2) (exact value for any marginals)
   SparseMatrix<S> S1, S2T;     // sparse: the same, CSR
   SparseMatrix<S> SF1, SF2;
+  // Exact low-rank factors when h1(C1) or h2(C2)^T has small rank r (squared distances of
+  // points in R^d have rank <= d + 2): H1 = U1 V1^T, H2T = U2 V2^T, products in O(n m r).
+  bool low_rank1 = false, low_rank2 = false;
+  Matrix<S> U1, V1, U2, V2;
   double weight = 1.0;         // weight in the gradient (2 symmetric, 1 + 1 asymmetric)
 
   Index n() const { return c1.size(); }
