@@ -442,3 +442,27 @@ TEST_CASE("entropic GW ignores sinkhorn.compute_plan = false (the plan is the it
   CHECK(r.plan.rows() == 6);
   CHECK(r.plan.allFinite());
 }
+
+TEST_CASE("low-rank structure matrices (point clouds) give the dense products") {
+  // Squared distances of 2-D points have rank <= 4: the solver factors them exactly.
+  const int n = 120, m = 96;
+  const Matrix<double> C1 = normalised_sq_dist(gaussian_points(n, 2, 51));
+  const Matrix<double> C2 = normalised_sq_dist(gaussian_points(m, 3, 52));
+  const auto p = uniform(n), q = uniform(m);
+  Matrix<double> T = Matrix<double>::Random(n, m).cwiseAbs();
+  T /= T.sum();
+  // L (x) T with the given p, q, written out densely
+  Matrix<double> dense = -2.0 * C1 * T * C2.transpose();
+  dense.colwise() += C1.array().square().matrix() * p;
+  dense.rowwise() += (C2.array().square().matrix() * q).transpose();
+  const Matrix<double> L = gwot::gw_tensor_product(C1, C2, p, q, T);
+  CHECK(max_abs_diff(L, dense) < 1e-12);
+  // CG and entropic results are consistent with the dense formulas
+  const auto g = gwot::gromov_wasserstein(C1, C2, p, q);
+  Matrix<double> Lg = -2.0 * C1 * g.plan * C2.transpose();
+  Lg.colwise() += C1.array().square().matrix() * p;
+  Lg.rowwise() += (C2.array().square().matrix() * q).transpose();
+  CHECK(g.value == doctest::Approx((Lg.array() * g.plan.array()).sum()).epsilon(1e-9));
+  const auto e = gwot::entropic_gromov_wasserstein(C1, C2, p, q, 0.01, entropic_options(EntropicSolver::PGD, 50));
+  CHECK(marginal_gap(e.plan, p, q) < 1e-8);
+}
