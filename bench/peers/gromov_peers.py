@@ -28,6 +28,9 @@ def structure(rng, n, dim):
 def best_time(fn, reps):
     best, out = float("inf"), None
     for _ in range(reps):
+        # OpenBLAS worker threads spin for a while after a numpy call; let them go idle so the
+        # two libraries do not compete for the 2 cores inside one process.
+        time.sleep(0.3)
         t0 = time.perf_counter()
         out = fn()
         best = min(best, time.perf_counter() - t0)
