@@ -12,6 +12,9 @@
 // (O(n^2 m + n m^2)) and no n^2 m^2 tensor is ever formed.
 //   Square: f1 = a^2, f2 = b^2, h1 = a, h2 = 2b.      KL: f1 = a log a - a, f2 = b, h1 = a,
 //   h2 = log b (1e-15 added inside the logs, as POT).
+// Dense h1(C1) or h2(C2) of low rank r (e.g. squared distances of points in R^d: r <= d + 2)
+// are detected and factored exactly (relative residual <= 1e-12), so the products cost
+// O(n m r); other matrices use dense products.
 // Asymmetric C1 or C2 (directed graphs) use the symmetrised gradient
 // (grad(C1, C2) + grad(C1^T, C2^T)) / 2, POT 0.9 semantics.
 //
