@@ -22,12 +22,12 @@ using gwot::Matrix;
 using gwot::Status;
 using gwot::Vector;
 using gwot::testing::gaussian_points;
+using gwot::testing::uniform;
 using gwot::testing::max_abs_diff;
 using gwot::testing::sq_distances;
 
 namespace {
 
-Vector<double> uniform(Index n) { return Vector<double>::Constant(n, 1.0 / double(n)); }
 
 Matrix<double> normalised_sq_dist(const Matrix<double>& x) {
   Matrix<double> C = sq_distances(x, x);

@@ -16,6 +16,7 @@ using gwot::SinkhornOptions;
 using gwot::Status;
 using gwot::Vector;
 using gwot::testing::gaussian_points;
+using gwot::testing::uniform;
 using gwot::testing::max_abs_diff;
 using gwot::testing::sq_distances;
 
@@ -49,7 +50,6 @@ double marginal_gap(const Matrix<S>& T, const Vector<S>& a, const Vector<S>& b) 
   return std::max(r, c);
 }
 
-Vector<double> uniform(gwot::Index n) { return Vector<double>::Constant(n, 1.0 / double(n)); }
 
 }  // namespace
 

@@ -20,6 +20,9 @@ inline Matrix<double> gaussian_points(Index n, Index d, unsigned seed) {
   return x;
 }
 
+/// Uniform weights 1/n.
+inline Vector<double> uniform(Index n) { return Vector<double>::Constant(n, 1.0 / double(n)); }
+
 /// Squared Euclidean distances between the rows of x and the rows of y.
 inline Matrix<double> sq_distances(const Matrix<double>& x, const Matrix<double>& y) {
   Matrix<double> D(x.rows(), y.rows());

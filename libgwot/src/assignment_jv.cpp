@@ -184,7 +184,7 @@ bool lsa_jonker_volgenant(const double* cost, Index n_, Index ld, Index* row_to_
   }
 
   // 4. Shortest augmenting paths for the remaining free rows, Dijkstra over reduced costs
-  //    with the three column sets of the paper: SCAN (rows already expanded), TODO (at the
+  //    with the three column sets of the paper: SCAN (rows already expanded), "todo" set (at the
   //    current minimum distance mn, not yet expanded) and the rest. The rest is kept dense
   //    instead of as a permuted index list, so that relaxing a row is one contiguous,
   //    vectorised sweep: a column leaving the rest has its price parked in 'done' and
@@ -227,12 +227,12 @@ bool lsa_jonker_volgenant(const double* cost, Index n_, Index ld, Index* row_to_
       m = std::min(m, bm);
     }
     done.clear();
-    std::size_t todo_begin = 0;  // TODO = done[todo_begin, end); SCAN = done[0, todo_begin)
+    std::size_t todo_begin = 0;  // todo set = done[todo_begin, end); SCAN = done[0, todo_begin)
     double mn = m;
     int sink = -1;
     for (;;) {
       if (m <= mn || todo_begin == done.size()) {
-        // Columns of the rest at the minimum distance join TODO; an unassigned one ends the
+        // Columns of the rest at the minimum distance join the todo set; an unassigned one ends the
         // search. mn never decreases (m < mn can only be rounding), so the dual update below
         // never raises a price.
         if (todo_begin == done.size()) mn = std::max(mn, m);
@@ -251,7 +251,7 @@ bool lsa_jonker_volgenant(const double* cost, Index n_, Index ld, Index* row_to_
         if (sink >= 0) break;
         for (const int j : ties) take(j);
       }
-      // Expand the row owning the next TODO column.
+      // Expand the row owning the next column of the todo set.
       const Done& c = done[todo_begin++];
       const int i = yp[c.j];
       const double* ri = row(i);
@@ -273,7 +273,7 @@ bool lsa_jonker_volgenant(const double* cost, Index n_, Index ld, Index* row_to_
         m = std::min(m, bm);
       }
     }
-    // Dual update on the columns taken out of the rest (those still in TODO have d == mn and
+    // Dual update on the columns taken out of the rest (those still in the todo set have d == mn and
     // keep their price), then augment along pred.
     for (const Done& c : done) vp[c.j] = c.v + (c.d - mn);
     int j = sink;

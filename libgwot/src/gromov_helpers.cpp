@@ -185,6 +185,17 @@ static Vector<S> resolve_weights(const char* fn, const char* name, const VectorC
   return w;
 }
 
+// p, q (empty = uniform) checked as histograms of equal mass, stored in `in`.
+template <class S>
+static void resolve_histograms(const char* fn, const VectorCRef<S>& p, const VectorCRef<S>& q, Index n, Index m,
+                               double mass_tol, GWInputs<S>& in) {
+  in.p = resolve_weights<S>(fn, "p", p, n, "the size of C1");
+  in.q = resolve_weights<S>(fn, "q", q, m, "the size of C2");
+  in.mass = require_histogram(fn, "p", in.p);
+  const double mq = require_histogram(fn, "q", in.q);
+  require_equal_mass(fn, "p", in.mass, "q", mq, mass_tolerance<S>(mass_tol));
+}
+
 template <class S>
 GWInputs<S> check_dense_inputs(const char* fn, const MatrixCRef<S>& C1, const MatrixCRef<S>& C2,
                                const VectorCRef<S>& p, const VectorCRef<S>& q, GWLoss loss,
@@ -204,11 +215,7 @@ GWInputs<S> check_dense_inputs(const char* fn, const MatrixCRef<S>& C1, const Ma
   GWInputs<S> in;
   in.C1 = &C1;
   in.C2 = &C2;
-  in.p = resolve_weights<S>(fn, "p", p, C1.rows(), "the size of C1");
-  in.q = resolve_weights<S>(fn, "q", q, C2.rows(), "the size of C2");
-  in.mass = require_histogram(fn, "p", in.p);
-  const double mq = require_histogram(fn, "q", in.q);
-  require_equal_mass(fn, "p", in.mass, "q", mq, mass_tolerance<S>(mass_tol));
+  resolve_histograms(fn, p, q, C1.rows(), C2.rows(), mass_tol, in);
   return in;
 }
 
@@ -226,11 +233,7 @@ GWInputs<S> check_sparse_inputs(const char* fn, const SparseMatrix<S>& C1, const
   GWInputs<S> in;
   in.S1 = &C1;
   in.S2 = &C2;
-  in.p = resolve_weights<S>(fn, "p", p, C1.rows(), "the size of C1");
-  in.q = resolve_weights<S>(fn, "q", q, C2.rows(), "the size of C2");
-  in.mass = require_histogram(fn, "p", in.p);
-  const double mq = require_histogram(fn, "q", in.q);
-  require_equal_mass(fn, "p", in.mass, "q", mq, mass_tolerance<S>(mass_tol));
+  resolve_histograms(fn, p, q, C1.rows(), C2.rows(), mass_tol, in);
   return in;
 }
 

@@ -205,15 +205,12 @@ struct PlanSummary {
   double potential_term = 0;  // sum_i r_i log_u_i + sum_j c_j log_v_j (= sum T log T + <T,M>/reg)
 };
 
-/// Forms T = exp(lu_i + lv_j - M_ij / reg) (into *plan when not null) and its summary.
-template <class S>
-PlanSummary form_plan(const MatrixCRef<S>& M, S reg, const Vector<S>& lu, const Vector<S>& lv,
-                      Matrix<S>* plan, int threads) {
+/// Fills *plan (when not null) row by row with row(i, t) (t: length-m scratch, zero for an
+/// empty row) and returns the plan's summary; the single loop behind both plan builders.
+template <class S, class RowFn>
+PlanSummary summarise_plan(const MatrixCRef<S>& M, const Vector<S>& lu, const Vector<S>& lv, Matrix<S>* plan,
+                           int threads, RowFn&& row) {
   const Index n = M.rows(), m = M.cols();
-  const S inv_reg = S(1) / reg;
-  const S ninf = -std::numeric_limits<S>::infinity();
-  const S lo = std::log(std::numeric_limits<S>::min());
-  if (plan) plan->resize(n, m);
   ColumnAccumulator<S> acc(m, threads);
   LogRowScratch<S> scratch(m, threads);
   acc.fill(S(0));
@@ -223,15 +220,10 @@ PlanSummary form_plan(const MatrixCRef<S>& M, S reg, const Vector<S>& lu, const 
     auto& t = scratch.buf[std::size_t(th)];
     double c = 0, rt = 0;
     for (Index i = b; i < e; ++i) {
-      if (lu[i] == ninf) {
-        t.setZero();
-      } else {
-        t = lu[i] + lv.array() - M.row(i).transpose().array() * inv_reg;
-        // Exact zeros where the true entry underflows (Eigen's exp clamps its argument), so
-        // +inf costs give exactly zero mass and a proximal step keeps the support.
-        t = (t < lo).select(S(0), t.exp());
-        const double r = double(t.sum());
-        if (r > 0) rt += r * double(lu[i]);
+      row(i, t);
+      const double r = double(t.sum());
+      if (r > 0) {
+        rt += r * double(lu[i]);
         c += double((t * M.row(i).transpose().array()).sum());
         loc.array() += t;
       }
@@ -252,41 +244,34 @@ PlanSummary form_plan(const MatrixCRef<S>& M, S reg, const Vector<S>& lu, const 
   return s;
 }
 
-/// Kernel-mode plan T = diag(u) K diag(v) and its summary. K may alias *plan (scaled in place).
+/// Forms T = exp(lu_i + lv_j - M_ij / reg) (into *plan when not null) and its summary.
+template <class S>
+PlanSummary form_plan(const MatrixCRef<S>& M, S reg, const Vector<S>& lu, const Vector<S>& lv,
+                      Matrix<S>* plan, int threads) {
+  const S inv_reg = S(1) / reg;
+  const S ninf = -std::numeric_limits<S>::infinity();
+  const S lo = std::log(std::numeric_limits<S>::min());
+  if (plan) plan->resize(M.rows(), M.cols());
+  return summarise_plan(M, lu, lv, plan, threads, [&](Index i, auto& t) {
+    if (lu[i] == ninf) {
+      t.setZero();
+      return;
+    }
+    t = lu[i] + lv.array() - M.row(i).transpose().array() * inv_reg;
+    // Exact zeros where the true entry underflows (Eigen's exp clamps its argument), so +inf
+    // costs give exactly zero mass and a proximal step keeps the support.
+    t = (t < lo).select(S(0), t.exp());
+  });
+}
+
+/// Kernel-mode plan T = diag(u) K diag(v) and its summary. K may alias *plan (scaled in place:
+/// each row is read into the scratch before it is written).
 template <class S>
 PlanSummary form_plan_kernel(const MatrixCRef<S>& M, const Matrix<S>& K, const Vector<S>& u, const Vector<S>& v,
                              const Vector<S>& lu, const Vector<S>& lv, Matrix<S>* plan, int threads) {
-  const Index n = M.rows(), m = M.cols();
-  if (plan && plan != &K) plan->resize(n, m);
-  ColumnAccumulator<S> acc(m, threads);
-  LogRowScratch<S> scratch(m, threads);
-  acc.fill(S(0));
-  std::vector<double> cost(std::size_t(std::max(threads, 1)), 0.0), rowterm(cost.size(), 0.0);
-  for_row_blocks(n, threads, [&](Index b, Index e, int th) {
-    auto& loc = acc.buf[std::size_t(th)];
-    auto& t = scratch.buf[std::size_t(th)];
-    double c = 0, rt = 0;
-    for (Index i = b; i < e; ++i) {
-      t = u[i] * K.row(i).transpose().array() * v.array();
-      const double r = double(t.sum());
-      if (r > 0) rt += r * double(lu[i]);
-      c += double((t * M.row(i).transpose().array()).sum());
-      loc.array() += t;
-      if (plan) plan->row(i) = t.matrix().transpose();
-    }
-    cost[std::size_t(th)] = c;
-    rowterm[std::size_t(th)] = rt;
-  });
-  Vector<S> colsum;
-  acc.sum_into(colsum);
-  PlanSummary s;
-  for (std::size_t t = 0; t < cost.size(); ++t) {
-    s.transport_cost += cost[t];
-    s.potential_term += rowterm[t];
-  }
-  for (Index j = 0; j < m; ++j)
-    if (colsum[j] > 0) s.potential_term += double(colsum[j]) * double(lv[j]);
-  return s;
+  if (plan && plan != &K) plan->resize(M.rows(), M.cols());
+  return summarise_plan(M, lu, lv, plan, threads,
+                        [&](Index i, auto& t) { t = u[i] * K.row(i).transpose().array() * v.array(); });
 }
 
 }  // namespace gwot::detail
