@@ -19,3 +19,11 @@ add_executable(bench_batched bench_batched.cpp)
 target_link_libraries(bench_batched PRIVATE gwot::gwot benchmark::benchmark_main gwot_build_flags)
 
 add_subdirectory(peers)
+
+# MPE environment steps/s against PettingZoo's numpy code (bench/peers/run_mpe_peer.sh); built
+# beside the other peer drivers, and only with spd_app.
+if(TARGET spd_envs)
+  add_executable(mpe_steps_peer peers/mpe_steps_peer.cpp)
+  target_link_libraries(mpe_steps_peer PRIVATE spd_envs gwot_build_flags)
+  set_target_properties(mpe_steps_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/peers)
+endif()

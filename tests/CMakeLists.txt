@@ -39,3 +39,8 @@ if(NOT GWOT_SANITIZE)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_examples.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install_and_examples PROPERTIES TIMEOUT 900)
 endif()
+
+# The application's tests (spd_app), when the application is built.
+if(TARGET spd_cli)
+  add_subdirectory(app)
+endif()

@@ -1,0 +1,42 @@
+#pragma once
+// checkpoints/ of a run: each checkpoint a directory step_<N>/ of named blobs plus a MANIFEST
+// (sizes and hashes), built under a temporary name and renamed into place, so a checkpoint
+// either exists completely or not at all; `latest` names the newest one for people and tools.
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace spd::cli {
+
+// Blob name -> bytes. Names: letters, digits, _ - . (not starting with '.'), not "MANIFEST".
+using CheckpointBlobs = std::map<std::string, std::string>;
+
+class CheckpointStore {
+ public:
+  // dir is created on the first save; keep >= 1 is how many complete checkpoints survive.
+  CheckpointStore(std::filesystem::path dir, int keep);
+
+  // Writes step_<step>/ (replacing an existing step_<step>/ atomically), then `latest`, then
+  // deletes the oldest complete checkpoints beyond `keep`. A crash at any point leaves the
+  // previous checkpoints intact. Throws std::invalid_argument for a bad step or blob name,
+  // std::runtime_error for an I/O failure.
+  void save(long long step, const CheckpointBlobs& blobs);
+  // The newest complete checkpoint's step; a save interrupted by a crash is ignored.
+  std::optional<long long> latest() const;
+  // Steps of the complete checkpoints, ascending.
+  std::vector<long long> steps() const;
+  // The blobs of step_<step>/, checked against the MANIFEST (sizes and hashes); throws
+  // std::runtime_error naming the checkpoint when it is missing, incomplete or corrupt.
+  CheckpointBlobs load(long long step) const;
+
+  const std::filesystem::path& dir() const { return dir_; }
+  int keep() const { return keep_; }
+
+ private:
+  std::filesystem::path dir_;
+  int keep_;
+};
+
+}  // namespace spd::cli

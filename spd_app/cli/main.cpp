@@ -1,0 +1,202 @@
+// spd_app: the command line of the SPD pipeline. Parsing and dispatch only; each subcommand's
+// work lives in the cli library. Exit status: 0 success, 2 usage or configuration error (the
+// message names the problem), 1 runtime failure.
+#include <unistd.h>
+
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <gwot/version.hpp>
+
+#include "cli/atomic_file.hpp"
+#include "cli/config.hpp"
+#include "cli/errors.hpp"
+#include "cli/plot.hpp"
+#include "cli/run_dir.hpp"
+#include "cli/train_command.hpp"
+#include "envs/replay.hpp"
+
+namespace fs = std::filesystem;
+using namespace spd::cli;
+
+namespace {
+
+constexpr const char* kOverridesHelp = "key=value overrides, applied last (keys: spd_app config --list)";
+
+struct TrainArgs {
+  std::string env, config_file, run_dir;
+  bool resume = false;
+  std::vector<std::string> overrides;
+};
+
+struct ReplayArgs {
+  std::string env = "mpe_tag", init, actions, out;
+  int prey = 1;
+  bool force = false;
+};
+
+struct ConfigArgs {
+  bool list = false, markdown = false, show = false;
+  std::string env, config_file;
+  std::vector<std::string> overrides;
+};
+
+// Defaults <- preset <- --config file <- --env <- key=value overrides.
+AppConfig build_config(const std::string& config_file, const std::string& env, const std::vector<std::string>& overrides) {
+  std::vector<Assignment> assignments;
+  if (!config_file.empty()) assignments = read_config_file(config_file);
+  if (!env.empty()) assignments.push_back(Assignment{"env.name", RawValue::of_text(env), "--env"});
+  for (const std::string& o : overrides) assignments.push_back(parse_override(o));
+  AppConfig config = resolve_config(assignments);
+  require_valid(config);
+  return config;
+}
+
+int train_command(const TrainArgs& args) {
+  if (!args.resume) {
+    const AppConfig config = build_config(args.config_file, args.env, args.overrides);
+    const fs::path dir = args.run_dir.empty() ? default_run_dir(config) : fs::path(args.run_dir);
+    check_new_run_dir(dir);  // fail before any work; run_train checks again under its lock
+    return run_train(config, dir, false);
+  }
+  if (args.run_dir.empty()) throw UsageError("--resume needs --run-dir DIR (the run to continue)");
+  if (!args.config_file.empty())
+    throw UsageError("--resume takes the configuration from the run's config.toml; drop --config");
+  const fs::path dir = args.run_dir;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw UsageError("--resume: run directory '" + dir.string() + "' does not exist");
+  if (!fs::is_regular_file(dir / "config.toml", ec))
+    throw UsageError("--resume: '" + dir.string() + "' is not a run directory (no config.toml)");
+  const AppConfig config = load_resume_config(dir / "config.toml", args.overrides);
+  if (!args.env.empty() && args.env != config.env.name)
+    throw UsageError("--resume: the run in '" + dir.string() + "' uses --env " + config.env.name + ", not " + args.env);
+  return run_train(config, dir, true);
+}
+
+int replay_command(const ReplayArgs& args) {
+  if (args.env != "mpe_tag") throw UsageError("replay: --env must be mpe_tag (got '" + args.env + "')");
+  for (const auto& [option, file] : {std::pair{"--init", args.init}, std::pair{"--actions", args.actions}}) {
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) throw UsageError(std::string(option) + ": no such file '" + file + "'");
+  }
+  const fs::path out = args.out;
+  std::error_code ec;
+  if (fs::exists(out, ec) && !args.force)
+    throw UsageError("--out: '" + out.string() + "' exists; use --force to replace it or choose another file");
+  const std::string trace = spd::envs::replay_mpe_csv(read_file(args.init), read_file(args.actions), args.prey,
+                                                      args.init, args.actions);
+  if (out.has_parent_path()) fs::create_directories(out.parent_path());
+  write_file_atomic(out, trace);
+  std::cout << "wrote " << out.string() << "\n";
+  return 0;
+}
+
+int plot_command(const PlotRequest& request) {
+  const PlotReport report = plot_runs(request);
+  std::cout << "wrote " << report.svg.string() << "\n";
+  if (report.png) std::cout << "wrote " << report.png->string() << " (rsvg-convert)\n";
+  for (const std::string& note : report.notes) std::cerr << "spd_app: note: " << note << "\n";
+  return 0;
+}
+
+int config_command(const ConfigArgs& args) {
+  if (args.list == args.show) throw UsageError("config: give exactly one of --list and --show");
+  if (args.list) {
+    if (!args.config_file.empty() || !args.env.empty() || !args.overrides.empty())
+      throw UsageError("config --list takes no --config, --env or overrides (they belong to --show)");
+    std::cout << list_keys(args.markdown);
+    return 0;
+  }
+  if (args.markdown) throw UsageError("config: --markdown goes with --list");
+  std::cout << dump_toml(build_config(args.config_file, args.env, args.overrides));
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"spd_app: multi-agent skill discovery (SPD) and QMIX on MPE predator-prey", "spd_app"};
+  app.set_version_flag("--version", std::string("spd_app, built on gwot ") + gwot::version_string);
+  app.require_subcommand(1, 1);
+  app.footer("Run 'spd_app <command> --help' for a command's options. Documentation: docs/spd_app.md");
+
+  TrainArgs train_args;
+  CLI::App* train = app.add_subcommand("train", "Train plain QMIX on the extrinsic reward");
+  train->add_option("--env", train_args.env, "environment: mpe_tag (default: env.name of the configuration)");
+  train->add_option("--config", train_args.config_file, "configuration file (.toml or .json)");
+  train->add_option("--run-dir", train_args.run_dir,
+                    "run directory (default: runs/<run.name>, or runs/<env>-qmix-<date>-<time>)");
+  train->add_flag("--resume", train_args.resume,
+                  "continue the run in --run-dir from its last checkpoint (overrides: run.t_max only)");
+  train->add_option("overrides", train_args.overrides, kOverridesHelp);
+  train->footer(
+      "Precedence: struct defaults <- env.preset <- --config <- --env <- overrides; env.preset is\n"
+      "applied before every explicit mpe.* key.");
+
+  ReplayArgs replay_args;
+  CLI::App* replay = app.add_subcommand("replay", "Replay actions from a start state and write the trajectory");
+  replay->add_option("--env", replay_args.env, "environment: mpe_tag")->capture_default_str();
+  replay->add_option("--init", replay_args.init, "start state (STATE.json)")->required();
+  replay->add_option("--actions", replay_args.actions, "actions, one row per step (ACTIONS.csv)")->required();
+  replay->add_option("--out", replay_args.out, "trajectory to write (TRACE.csv)")->required();
+  replay->add_option("--prey", replay_args.prey, "number of prey (the last agents of the state)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  replay->add_flag("--force", replay_args.force, "replace --out if it exists");
+
+  PlotRequest plot_request;
+  std::vector<std::string> plot_runs_args;
+  std::string plot_out;
+  CLI::App* plot = app.add_subcommand("plot", "Plot learning curves of runs (SVG; PNG with rsvg-convert)");
+  plot->add_option("runs", plot_runs_args, "run directories (or metrics.csv files)")->required();
+  plot->add_option("--x", plot_request.x, "column for the x axis")->capture_default_str();
+  plot->add_option("--y", plot_request.y, "column for the y axis")->capture_default_str();
+  plot->add_option("--out", plot_out, "SVG file to write (default: <y>.svg); the PNG goes next to it");
+  plot->add_option("--title", plot_request.title, "figure title");
+  plot->add_flag("--force", plot_request.force, "replace existing output files");
+
+  ConfigArgs config_args;
+  CLI::App* config = app.add_subcommand("config", "List the configuration keys or show a resolved configuration");
+  config->add_flag("--list", config_args.list, "every key with its type, default and description");
+  config->add_flag("--markdown", config_args.markdown, "with --list: as a Markdown table");
+  config->add_flag("--show", config_args.show, "the resolved configuration as TOML");
+  config->add_option("--config", config_args.config_file, "with --show: configuration file (.toml or .json)");
+  config->add_option("--env", config_args.env, "with --show: environment (mpe_tag)");
+  config->add_option("overrides", config_args.overrides, kOverridesHelp);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::cerr << "spd_app: error: " << e.what() << "\n(run 'spd_app --help' for usage)\n";
+    return 2;
+  }
+
+  if (*train) return train_command(train_args);
+  if (*replay) return replay_command(replay_args);
+  if (*plot) {
+    for (const std::string& r : plot_runs_args) plot_request.runs.emplace_back(r);
+    plot_request.out = plot_out;
+    return plot_command(plot_request);
+  }
+  return config_command(config_args);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const UsageError& e) {
+    std::cerr << "spd_app: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "spd_app: error: " << e.what() << "\n";
+    return 1;
+  } catch (...) {
+    std::cerr << "spd_app: error: unknown failure\n";
+    return 1;
+  }
+}

@@ -1,0 +1,16 @@
+#pragma once
+// Text forms shared by the configuration dump, the metrics files and the plots.
+#include <string>
+#include <string_view>
+
+namespace spd::cli {
+
+// Shortest text that reads back as the same double ("0.001", "1e-08", "3"); "nan", "inf",
+// "-inf" for the non-finite values.
+std::string format_double(double value);
+// A TOML basic string: quotes, backslash escapes, \uXXXX for control characters.
+std::string toml_quote(std::string_view text);
+// A JSON string literal (same escapes as TOML's basic strings; they coincide).
+std::string json_quote(std::string_view text);
+
+}  // namespace spd::cli

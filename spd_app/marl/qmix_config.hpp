@@ -1,0 +1,38 @@
+#pragma once
+// QMIX hyperparameters, defaults as in the SPD code (pymarl2 NQLearner; see
+// ../shared/spec/qmix.md and reference-implementation.md section 7). Plain data.
+#include <string>
+
+namespace spd::marl {
+
+enum class OptimizerKind { Adam, RMSprop };
+
+struct QmixConfig {
+  // Networks
+  int rnn_hidden_dim = 256;      // agent GRU width (pymarl: 64)
+  int mixing_embed_dim = 32;
+  int hypernet_embed = 64;
+  bool obs_last_action = true;   // agent input gets the one-hot last action
+  bool obs_agent_id = true;      // agent input gets the one-hot agent id
+  // Learning
+  double gamma = 0.99;
+  double td_lambda = 0.6;        // TD(lambda) targets; 0 gives one-step targets
+  bool double_q = true;
+  OptimizerKind optimizer = OptimizerKind::Adam;
+  double lr = 1e-3;
+  double adam_beta1 = 0.9, adam_beta2 = 0.999, adam_eps = 1e-8;
+  double rmsprop_alpha = 0.99, rmsprop_eps = 1e-5;
+  double grad_norm_clip = 10.0;
+  int target_update_interval = 200;  // episodes between hard target copies
+  // Replay
+  int buffer_size = 5000;        // episodes
+  int batch_size = 128;          // episodes per update
+  // Exploration (linear in environment steps)
+  double epsilon_start = 1.0, epsilon_finish = 0.05;
+  int epsilon_anneal_time = 100000;
+  // Time-limit ends: terminal as the reference stores them (false), or bootstrapped (true).
+  bool bootstrap_time_limit = false;
+  std::string validate() const;  // empty when valid, else a message naming the field
+};
+
+}  // namespace spd::marl

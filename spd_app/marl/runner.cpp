@@ -1,0 +1,49 @@
+#include "marl/runner.hpp"
+
+#include <span>
+#include <cstdint>
+#include <stdexcept>
+
+namespace spd::marl {
+
+static_assert(sizeof(int) == sizeof(std::int32_t), "actions are passed to the environment as int");
+
+namespace {
+void record_observation(const envs::MultiAgentEnv& env, Episode& e, int t) {
+  const envs::EnvSpec& s = e.spec;
+  env.observations(std::span<float>(e.obs_at(t), std::size_t(s.n_agents) * s.obs_dim));
+  env.state(std::span<float>(e.state_at(t), std::size_t(s.state_dim)));
+  env.avail_actions(std::span<std::uint8_t>(e.avail_at(t), std::size_t(s.n_agents) * s.n_actions));
+}
+}  // namespace
+
+int run_episode(envs::MultiAgentEnv& env, const RnnAgent& agent, Controller& controller,
+                const RolloutOptions& options, std::mt19937_64& rng, Episode& episode) {
+  episode.clear();
+  const envs::EnvSpec& s = episode.spec;
+  env.reset();
+  controller.begin_episode();
+  int t = 0;
+  bool done = false;
+  while (!done) {
+    if (t >= s.episode_limit)
+      throw std::runtime_error("environment ran past its episode limit of " + std::to_string(s.episode_limit));
+    record_observation(env, episode, t);
+    std::int32_t* acts = episode.actions_at(t);
+    controller.select_actions(agent, episode.obs_at(t), episode.avail_at(t), options.epsilon, rng, acts);
+    const envs::StepResult r =
+        env.step(std::span<const int>(reinterpret_cast<const int*>(acts), std::size_t(s.n_agents)));
+    episode.reward[std::size_t(t)] = r.reward;
+    episode.episode_return += r.reward;
+    done = r.terminated;
+    episode.terminated[std::size_t(t)] = r.terminated && !(r.time_limit && options.bootstrap_time_limit);
+    ++t;
+  }
+  episode.length = t;
+  record_observation(env, episode, t);
+  controller.select_actions(agent, episode.obs_at(t), episode.avail_at(t), options.epsilon, rng,
+                            episode.actions_at(t));
+  return t;
+}
+
+}  // namespace spd::marl

@@ -1,0 +1,22 @@
+#pragma once
+// One episode in one environment, recorded as pymarl's episode runner records it: at each step
+// the pre-transition data (obs, state, avail), the actions, the team reward and the stored
+// terminal flag; after the last step the final obs/state/avail and one more action.
+#include <random>
+
+#include "envs/env.hpp"
+#include "marl/controller.hpp"
+
+namespace spd::marl {
+
+struct RolloutOptions {
+  double epsilon = 0.0;               // exploration for this episode (0 for greedy tests)
+  bool bootstrap_time_limit = false;  // store time-limit ends as non-terminal
+};
+
+// Resets env, plays one episode with the agent and fills `episode` (cleared first).
+// Returns the number of environment steps taken.
+int run_episode(envs::MultiAgentEnv& env, const RnnAgent& agent, Controller& controller,
+                const RolloutOptions& options, std::mt19937_64& rng, Episode& episode);
+
+}  // namespace spd::marl

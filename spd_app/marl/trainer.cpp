@@ -1,0 +1,122 @@
+#include "marl/trainer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "marl/binary_io.hpp"
+
+namespace spd::marl {
+
+namespace {
+std::string rng_text(const std::mt19937_64& g) {
+  std::ostringstream s;
+  s << g;
+  return s.str();
+}
+void set_rng(std::mt19937_64& g, const std::string& text) {
+  std::istringstream s(text);
+  s >> g;
+  if (!s) throw std::runtime_error("checkpoint: corrupt random generator state");
+}
+const envs::EnvSpec& checked_spec(const std::unique_ptr<envs::MultiAgentEnv>& env) {
+  if (!env) throw std::invalid_argument("QmixTrainer: no environment");
+  return env->spec();
+}
+}  // namespace
+
+QmixTrainer::QmixTrainer(std::unique_ptr<envs::MultiAgentEnv> env, std::unique_ptr<envs::MultiAgentEnv> test_env,
+                         const QmixConfig& config, std::uint64_t seed)
+    : env_(std::move(env)),
+      test_env_(std::move(test_env)),
+      spec_(checked_spec(env_)),
+      cfg_(config),
+      learner_(std::make_unique<QmixLearner>(spec_, config, seed)),
+      buffer_(spec_, config.buffer_size),
+      controller_(spec_, learner_->layout(), config.rnn_hidden_dim),
+      schedule_{config.epsilon_start, config.epsilon_finish, config.epsilon_anneal_time},
+      rng_(seed ^ 0x9E3779B97F4A7C15ull),
+      test_rng_(seed ^ 0xD1B54A32D192ED03ull),
+      episode_buf_(spec_) {
+  if (!test_env_) throw std::invalid_argument("QmixTrainer: no test environment");
+  const envs::EnvSpec& t = test_env_->spec();
+  if (t.n_agents != spec_.n_agents || t.obs_dim != spec_.obs_dim || t.state_dim != spec_.state_dim ||
+      t.n_actions != spec_.n_actions)
+    throw std::invalid_argument("QmixTrainer: the test environment's shape differs from the training one");
+}
+
+EpisodeInfo QmixTrainer::train_episode() {
+  RolloutOptions opt;
+  opt.epsilon = schedule_.at(t_env_);  // constant within an episode, as pymarl's runner
+  opt.bootstrap_time_limit = cfg_.bootstrap_time_limit;
+  EpisodeInfo info;
+  info.steps = run_episode(*env_, learner_->agent(), controller_, opt, rng_, episode_buf_);
+  info.episode_return = episode_buf_.episode_return;
+  t_env_ += info.steps;
+  buffer_.insert(episode_buf_);
+  ++episode_;
+  if (buffer_.can_sample(cfg_.batch_size)) {
+    buffer_.sample(cfg_.batch_size, rng_, batch_);
+    info.stats = learner_->train(batch_, episode_);
+    info.trained = true;
+  }
+  return info;
+}
+
+bool QmixTrainer::test_due(long long test_interval) const {
+  return !tested_once_ || t_env_ - last_test_t_ >= test_interval;
+}
+
+TestInfo QmixTrainer::test(int n_episodes, double epsilon) {
+  TestInfo r;
+  r.episodes = n_episodes;
+  if (n_episodes <= 0) return r;
+  Controller ctl(spec_, learner_->layout(), cfg_.rnn_hidden_dim);
+  Episode ep(test_env_->spec());
+  RolloutOptions opt;
+  opt.epsilon = epsilon;
+  double s = 0.0, s2 = 0.0;
+  for (int k = 0; k < n_episodes; ++k) {
+    run_episode(*test_env_, learner_->agent(), ctl, opt, test_rng_, ep);
+    s += ep.episode_return;
+    s2 += double(ep.episode_return) * ep.episode_return;
+  }
+  r.return_mean = s / n_episodes;
+  r.return_std = std::sqrt(std::max(0.0, s2 / n_episodes - r.return_mean * r.return_mean));
+  if (epsilon == 0.0) {
+    tested_once_ = true;
+    last_test_t_ = t_env_;
+  }
+  return r;
+}
+
+void QmixTrainer::save(std::ostream& out) const {
+  bin::write_tag(out, "spd.qmix_trainer.v1");
+  bin::write<std::int64_t>(out, t_env_);
+  bin::write<std::int64_t>(out, episode_);
+  bin::write<std::int64_t>(out, last_test_t_);
+  bin::write<std::uint8_t>(out, tested_once_ ? 1 : 0);
+  bin::write_string(out, rng_text(rng_));
+  bin::write_string(out, rng_text(test_rng_));
+  bin::write_string(out, env_->rng_state());
+  bin::write_string(out, test_env_->rng_state());
+  learner_->save(out);
+  buffer_.save(out);
+}
+
+void QmixTrainer::load(std::istream& in) {
+  bin::expect_tag(in, "spd.qmix_trainer.v1");
+  t_env_ = bin::read<std::int64_t>(in, "t_env");
+  episode_ = bin::read<std::int64_t>(in, "episode");
+  last_test_t_ = bin::read<std::int64_t>(in, "last test step");
+  tested_once_ = bin::read<std::uint8_t>(in, "tested flag") != 0;
+  set_rng(rng_, bin::read_string(in, "trainer rng"));
+  set_rng(test_rng_, bin::read_string(in, "test rng"));
+  env_->set_rng_state(bin::read_string(in, "env rng"));
+  test_env_->set_rng_state(bin::read_string(in, "test env rng"));
+  learner_->load(in);
+  buffer_.load(in);
+}
+
+}  // namespace spd::marl

@@ -1,0 +1,99 @@
+#pragma once
+// The little binary format of parameter files and optimiser states (internal to spd_nn):
+// an 8-byte magic, a u32 version, then little-endian u32/u64 integers, length-prefixed names
+// and raw float32 data. Reads throw std::runtime_error naming what was being read.
+#include <bit>
+#include <cstdint>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "nn/tensor.hpp"
+
+namespace spd::nn::detail {
+
+static_assert(std::endian::native == std::endian::little,
+              "the parameter format stores raw little-endian numbers");
+
+class BinaryWriter {
+ public:
+  explicit BinaryWriter(std::ostream& out) : out_(out) {}
+  void magic(const char (&m)[9]) { out_.write(m, 8); }
+  template <class T>
+  void number(T v) {
+    out_.write(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void string(const std::string& s) {
+    number<std::uint32_t>(static_cast<std::uint32_t>(s.size()));
+    out_.write(s.data(), static_cast<std::streamsize>(s.size()));
+  }
+  void shape(const Matrix& m) {
+    number<std::uint64_t>(static_cast<std::uint64_t>(m.rows()));
+    number<std::uint64_t>(static_cast<std::uint64_t>(m.cols()));
+  }
+  void data(const Matrix& m) {
+    out_.write(reinterpret_cast<const char*>(m.data()),
+               static_cast<std::streamsize>(sizeof(float) * static_cast<std::size_t>(m.size())));
+  }
+  // Throws when the stream failed (full disk, closed file).
+  void finish(const std::string& what) {
+    out_.flush();
+    if (!out_) throw std::runtime_error(what + ": writing the stream failed");
+  }
+
+ private:
+  std::ostream& out_;
+};
+
+class BinaryReader {
+ public:
+  BinaryReader(std::istream& in, std::string what) : in_(in), what_(std::move(what)) {}
+  [[noreturn]] void fail(const std::string& message) const {
+    throw std::runtime_error(what_ + ": " + message);
+  }
+  void magic(const char (&m)[9], const char* kind) {
+    char got[8];
+    raw(got, 8, "the header");
+    if (std::string(got, 8) != std::string(m, 8)) fail(std::string("not ") + kind + " (bad magic)");
+  }
+  template <class T>
+  T number(const std::string& context) {
+    T v{};
+    raw(reinterpret_cast<char*>(&v), sizeof v, context);
+    return v;
+  }
+  std::string string(const std::string& context) {
+    const auto n = number<std::uint32_t>(context);
+    if (n > (1u << 16)) fail("implausible name length " + std::to_string(n) + " at " + context);
+    std::string s(n, '\0');
+    raw(s.data(), n, context);
+    return s;
+  }
+  // Reads a shape and checks it against the expected one before any data is read, so a
+  // corrupt size never turns into a huge allocation.
+  void shape(const Matrix& expected, const std::string& name) {
+    const auto rows = number<std::uint64_t>("the shape of '" + name + "'");
+    const auto cols = number<std::uint64_t>("the shape of '" + name + "'");
+    if (rows != static_cast<std::uint64_t>(expected.rows()) ||
+        cols != static_cast<std::uint64_t>(expected.cols()))
+      fail("'" + name + "' is " + std::to_string(rows) + "x" + std::to_string(cols) +
+           " in the stream but " + std::to_string(expected.rows()) + "x" +
+           std::to_string(expected.cols()) + " here");
+  }
+  void data(Matrix& m, const std::string& context) {
+    raw(reinterpret_cast<char*>(m.data()), sizeof(float) * static_cast<std::size_t>(m.size()),
+        context);
+  }
+
+ private:
+  void raw(char* dst, std::size_t n, const std::string& context) {
+    in_.read(dst, static_cast<std::streamsize>(n));
+    if (static_cast<std::size_t>(in_.gcount()) != n) fail("truncated stream while reading " + context);
+  }
+  std::istream& in_;
+  std::string what_;
+};
+
+}  // namespace spd::nn::detail

@@ -1,0 +1,9 @@
+# spd_app tests: one executable, one file per component (test_<layer>_<thing>.cpp).
+file(GLOB SPD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(spd_app_tests main.cpp ${SPD_TEST_SOURCES})
+target_link_libraries(spd_app_tests PRIVATE spd_cli doctest::doctest gwot_build_flags)
+target_compile_definitions(spd_app_tests PRIVATE
+  SPD_APP_EXE="${CMAKE_BINARY_DIR}/spd_app/spd_app" SPD_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(spd_app_tests spd_app)
+add_test(NAME spd_app_tests COMMAND spd_app_tests)
+set_tests_properties(spd_app_tests PROPERTIES TIMEOUT 900)
