@@ -9,6 +9,9 @@ clipping at 10 and one Adam step (lr 1e-3). Shapes default to SPD's MPE workload
 50 steps x 4 agents, 12-float observations, 48-float state, 5 actions, GRU 256.
 
     /usr/bin/python3 bench/peers/qmix_update_torch.py --build build/release [--threads 2] [--reps 5]
+
+spd_app runs with --threads threads; PyTorch is timed with 1 and with --threads threads and its
+faster time is the one the speed-up is computed against.
 """
 import argparse, json, os, subprocess, sys, time
 
@@ -84,7 +87,6 @@ def main():
     ap.add_argument("--threads", type=int, default=os.cpu_count())
     ap.add_argument("--reps", type=int, default=5)
     a = ap.parse_args()
-    torch.set_num_threads(a.threads)
     torch.manual_seed(0)
     B, T, n, O, S, A, H = a.batch, a.steps, a.agents, a.obs, a.state, a.actions, a.hidden
     in_dim = O + A + n
@@ -128,14 +130,21 @@ def main():
         opt.step()
         return float(loss)
 
-    update()
-    times = []
-    for _ in range(a.reps):
-        t0 = time.perf_counter()
-        loss = update()
-        times.append(time.perf_counter() - t0)
-    times.sort()
-    torch_s = times[len(times) // 2]
+    # PyTorch's CPU threading can make more threads slower (here: 2 threads ~4x slower than 1,
+    # OpenBLAS and torch's OpenMP pools competing), so it is timed at 1 thread and at --threads,
+    # and its best time is the one compared.
+    torch_times = {}
+    for threads in sorted({1, a.threads}):
+        torch.set_num_threads(threads)
+        update()
+        times = []
+        for _ in range(a.reps):
+            t0 = time.perf_counter()
+            loss = update()
+            times.append(time.perf_counter() - t0)
+        times.sort()
+        torch_times[threads] = times[len(times) // 2]
+    torch_s = min(torch_times.values())
 
     exe = os.path.join(a.build, "bench", "peers", "qmix_update_peer")
     if not os.path.exists(exe):
@@ -143,7 +152,9 @@ def main():
     cmd = [exe, "--batch", str(B), "--steps", str(T), "--agents", str(n), "--obs", str(O), "--state", str(S),
            "--actions", str(A), "--hidden", str(H), "--reps", str(a.reps), "--threads", str(a.threads)]
     ours = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.strip())
-    print(json.dumps({"torch": torch.__version__, "threads": a.threads, "torch_update_s": round(torch_s, 4),
+    print(json.dumps({"torch": torch.__version__, "threads": a.threads,
+                      "torch_update_s_by_threads": {str(k): round(v, 4) for k, v in torch_times.items()},
+                      "torch_update_s": round(torch_s, 4),
                       "torch_loss": loss, **ours,
                       "speedup_vs_torch": round(torch_s / ours["update_s"], 2)}))
 

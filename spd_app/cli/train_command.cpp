@@ -4,8 +4,6 @@
 #include <unistd.h>
 
 #include <Eigen/Core>
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <deque>
 #include <iostream>
@@ -16,15 +14,13 @@
 #include "cli/errors.hpp"
 #include "cli/progress.hpp"
 #include "cli/run_dir.hpp"
+#include "cli/run_loop.hpp"
 #include "envs/mpe_tag.hpp"
 #include "marl/trainer.hpp"
 
 namespace spd::cli {
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
 
 // Statistics of the training episodes and updates since the last metrics row; they are part of
 // a checkpoint, so a resumed run writes the same rows as an uninterrupted one.
@@ -92,10 +88,6 @@ LoopState loop_state_from_json(const std::string& text) {
 
 double mean_of(double sum, long long n) { return n > 0 ? sum / double(n) : std::numeric_limits<double>::quiet_NaN(); }
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 }  // namespace
 
 int run_train(const AppConfig& config, const std::filesystem::path& run_dir, bool resume) {
@@ -116,16 +108,13 @@ int run_train(const AppConfig& config, const std::filesystem::path& run_dir, boo
 
   bool restored = false;
   if (resume) {
-    if (const auto step = dir.checkpoints().latest()) {
-      const CheckpointBlobs blobs = dir.checkpoints().load(*step);
-      const auto t = blobs.find("trainer.bin"), l = blobs.find("loop.json");
-      if (t == blobs.end() || l == blobs.end())
-        throw std::runtime_error("checkpoint step_" + std::to_string(*step) + " lacks trainer.bin or loop.json");
-      std::istringstream in(t->second);
+    long long step = 0;
+    if (const auto blobs = restore_latest(dir, {"trainer.bin", "loop.json"}, &step)) {
+      std::istringstream in(blobs->at("trainer.bin"));
       trainer.load(in);
-      st = loop_state_from_json(l->second);
+      st = loop_state_from_json(blobs->at("loop.json"));
       dir.metrics().truncate(st.metrics_rows);
-      dir.log().log("resumed from checkpoint step_" + std::to_string(*step) + " at t_env " +
+      dir.log().log("resumed from checkpoint step_" + std::to_string(step) + " at t_env " +
                     std::to_string(trainer.t_env()) + " (" + std::to_string(st.metrics_rows) + " metrics rows kept)");
       restored = true;
       if (trainer.t_env() >= config.run.t_max) {
@@ -133,9 +122,6 @@ int run_train(const AppConfig& config, const std::filesystem::path& run_dir, boo
                       " (t_env " + std::to_string(trainer.t_env()) + "); extend it with run.t_max=<more>");
         return 0;
       }
-    } else {
-      dir.metrics().truncate(0);
-      dir.log().log("resume: no complete checkpoint yet, starting from the beginning");
     }
   }
 
@@ -187,17 +173,15 @@ int run_train(const AppConfig& config, const std::filesystem::path& run_dir, boo
                     std::to_string(st.random_return) + "), epsilon " + std::to_string(trainer.epsilon()));
   };
 
-  g_stop.store(false);
-  auto old_int = std::signal(SIGINT, on_signal);
-  auto old_term = std::signal(SIGTERM, on_signal);
-  const double t_start = now_s(), elapsed0 = st.elapsed_s;
+  InterruptGuard interrupt;
+  const double t_start = wall_seconds(), elapsed0 = st.elapsed_s;
   const long long step0 = trainer.t_env();
-  auto elapsed = [&] { return elapsed0 + (now_s() - t_start); };
-  auto rate_now = [&] { return rate(trainer.t_env() - step0, now_s() - t_start); };
+  auto elapsed = [&] { return elapsed0 + (wall_seconds() - t_start); };
+  auto rate_now = [&] { return rate(trainer.t_env() - step0, wall_seconds() - t_start); };
   int status = 0;
 
   while (trainer.t_env() < config.run.t_max) {
-    if (g_stop.load()) {
+    if (InterruptGuard::interrupted()) {
       save_checkpoint(elapsed());
       dir.log().log("interrupted at t_env " + std::to_string(trainer.t_env()) +
                     ": checkpoint saved; continue with `spd_app train --resume --run-dir " + dir.path().string() + "`");
@@ -224,8 +208,6 @@ int run_train(const AppConfig& config, const std::filesystem::path& run_dir, boo
     dir.log().log("done: " + std::to_string(trainer.t_env()) + " steps, " + std::to_string(trainer.episodes()) +
                   " episodes in " + format_eta(elapsed()) + "; results in " + dir.path().string());
   }
-  std::signal(SIGINT, old_int);
-  std::signal(SIGTERM, old_term);
   return status;
 }
 

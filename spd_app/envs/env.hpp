@@ -38,6 +38,12 @@ class MultiAgentEnv {
   virtual void state(std::span<float> out) const = 0;
   // n_agents * n_actions flags (1 = available), agent-major.
   virtual void avail_actions(std::span<std::uint8_t> out) const = 0;
+  // Synergy-pattern graph nodes (SPD, DIAYN and WURL features): how many nodes, and their
+  // absolute 2-D positions (nodes x 2, node-major) computed from one step's observations
+  // (n_agents * obs_dim floats), so graphs can be built from recorded episodes.
+  // Environments without such nodes keep the defaults (0 nodes; positions throw).
+  virtual int synergy_nodes() const { return 0; }
+  virtual void synergy_positions(std::span<const float> observations, std::span<float> out) const;
   // The generator's state as text, so a resumed run continues the same random stream.
   virtual std::string rng_state() const = 0;
   virtual void set_rng_state(const std::string& state) = 0;

@@ -1,6 +1,7 @@
 #include "marl/runner.hpp"
 
 #include <span>
+#include <chrono>
 #include <cstdint>
 #include <stdexcept>
 
@@ -17,22 +18,49 @@ void record_observation(const envs::MultiAgentEnv& env, Episode& e, int t) {
 }
 }  // namespace
 
+namespace {
+// Adds the time since the last lap to one of the accumulators; free when not profiling.
+class Laps {
+ public:
+  explicit Laps(RolloutTimes* t) : times_(t) {
+    if (times_) last_ = std::chrono::steady_clock::now();
+  }
+  void env() { lap(&RolloutTimes::env_s); }
+  void act() { lap(&RolloutTimes::act_s); }
+
+ private:
+  void lap(double RolloutTimes::*field) {
+    if (!times_) return;
+    const auto now = std::chrono::steady_clock::now();
+    times_->*field += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+  RolloutTimes* times_;
+  std::chrono::steady_clock::time_point last_;
+};
+}  // namespace
+
 int run_episode(envs::MultiAgentEnv& env, const RnnAgent& agent, Controller& controller,
                 const RolloutOptions& options, std::mt19937_64& rng, Episode& episode) {
+  Laps laps(options.times);
   episode.clear();
   const envs::EnvSpec& s = episode.spec;
   env.reset();
   controller.begin_episode();
+  laps.env();
   int t = 0;
   bool done = false;
   while (!done) {
     if (t >= s.episode_limit)
       throw std::runtime_error("environment ran past its episode limit of " + std::to_string(s.episode_limit));
     record_observation(env, episode, t);
+    laps.env();
     std::int32_t* acts = episode.actions_at(t);
     controller.select_actions(agent, episode.obs_at(t), episode.avail_at(t), options.epsilon, rng, acts);
+    laps.act();
     const envs::StepResult r =
         env.step(std::span<const int>(reinterpret_cast<const int*>(acts), std::size_t(s.n_agents)));
+    laps.env();
     episode.reward[std::size_t(t)] = r.reward;
     episode.episode_return += r.reward;
     done = r.terminated;
@@ -41,8 +69,10 @@ int run_episode(envs::MultiAgentEnv& env, const RnnAgent& agent, Controller& con
   }
   episode.length = t;
   record_observation(env, episode, t);
+  laps.env();
   controller.select_actions(agent, episode.obs_at(t), episode.avail_at(t), options.epsilon, rng,
                             episode.actions_at(t));
+  laps.act();
   return t;
 }
 

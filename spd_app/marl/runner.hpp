@@ -9,9 +9,16 @@
 
 namespace spd::marl {
 
+// Seconds spent in the environment (reset, step, observations) and in acting (the agent
+// network and action selection), accumulated when a RolloutTimes is given.
+struct RolloutTimes {
+  double env_s = 0.0, act_s = 0.0;
+};
+
 struct RolloutOptions {
   double epsilon = 0.0;               // exploration for this episode (0 for greedy tests)
   bool bootstrap_time_limit = false;  // store time-limit ends as non-terminal
+  RolloutTimes* times = nullptr;      // optional profiling
 };
 
 // Resets env, plays one episode with the agent and fills `episode` (cleared first).

@@ -1,0 +1,34 @@
+#pragma once
+// Pieces the long-running commands (train, pretrain) share: a wall clock, an interrupt flag set
+// by SIGINT/SIGTERM so the loop can save a checkpoint and stop cleanly, and restoring the newest
+// checkpoint of a run directory.
+#include <atomic>
+#include <optional>
+#include <string>
+
+#include "cli/run_dir.hpp"
+
+namespace spd::cli {
+
+double wall_seconds();  // monotonic
+
+// While alive, SIGINT and SIGTERM set interrupted() instead of killing the process.
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+  static bool interrupted();
+
+ private:
+  void (*old_int_)(int);
+  void (*old_term_)(int);
+};
+
+// The newest complete checkpoint's blobs, checked to hold every name in `required`; nullopt when
+// the run has none yet (then the metrics rows written so far are dropped: they are regenerated).
+std::optional<CheckpointBlobs> restore_latest(RunDirectory& dir, std::initializer_list<const char*> required,
+                                              long long* step = nullptr);
+
+}  // namespace spd::cli

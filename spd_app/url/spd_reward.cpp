@@ -1,0 +1,114 @@
+#include "url/spd_reward.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "marl/binary_io.hpp"
+
+namespace spd::url {
+
+namespace bin = spd::marl::bin;
+
+gwot::GraphSetOptions spd_graph_set_options(const UrlConfig& c) {
+  gwot::GraphSetOptions o;
+  o.gw.solver = gwot::BatchedSolver::Proximal;
+  o.gw.beta = c.gw_beta;
+  o.gw.outer_iter = c.gw_outer_iterations;
+  o.gw.inner_iter = c.gw_inner_iterations;
+  o.gw.outer_tol = c.gw_outer_tol;
+  o.gw.inner_tol = c.gw_inner_tol;
+  // PerProblem stopping and Safe numerics stay (gwot's defaults): a reward then depends only on
+  // its own pair of graphs, not on which other problems share the batch, and an underflowing
+  // kernel is re-solved instead of yielding a value of 0.
+  o.optimal_matching = !c.no_match;
+  if (c.suboptimal_outer_iterations > 0) {
+    o.matching_gw = o.gw;
+    o.matching_gw->outer_iter = c.suboptimal_outer_iterations;
+  }
+  o.sparse_return = c.sparse_return;
+  o.value = c.gw_value == GwValue::Root ? gwot::GraphSetValue::Root : gwot::GraphSetValue::Squared;
+  return o;
+}
+
+namespace {
+
+// Checked before any member is built, so a bad config is reported by its key rather than by
+// whichever member fails first.
+const UrlConfig& checked(const UrlConfig& config, int nodes) {
+  if (const std::string why = config.validate(); !why.empty()) throw std::invalid_argument("SpdReward: " + why);
+  if (config.algorithm != Algorithm::Spd) throw std::invalid_argument("SpdReward: url.algorithm is not spd");
+  if (nodes < 1 || nodes > 16)
+    throw std::invalid_argument("SpdReward: graphs of " + std::to_string(nodes) +
+                                " nodes (the batched GW solver takes 1 to 16)");
+  return config;
+}
+
+}  // namespace
+
+SpdReward::SpdReward(const UrlConfig& config, int nodes, SynergyFunction zeta)
+    : config_(checked(config, nodes)), nodes_(nodes), zeta_(std::move(zeta)), options_(spd_graph_set_options(config)),
+      caches_(make_graph_caches(config.skills, nodes, config.cache_size)) {
+  if (!zeta_) throw std::invalid_argument("SpdReward: no synergy pattern function");
+  graph_.resize(static_cast<std::size_t>(nodes) * static_cast<std::size_t>(nodes));
+}
+
+void SpdReward::observe(int skill, std::span<const float> positions) {
+  zeta_(positions, nodes_, graph_);
+  caches_.push(skill, graph_);
+}
+
+RewardInfo SpdReward::segment_rewards(int skill, const SegmentView& segment, std::span<float> rewards,
+                                      std::mt19937_64& rng) {
+  if (skill < 0 || skill >= config_.skills)
+    throw std::out_of_range("SpdReward::segment_rewards: skill " + std::to_string(skill));
+  if (segment.nodes != nodes_ || segment.steps < 1 || rewards.size() != static_cast<std::size_t>(segment.steps))
+    throw std::invalid_argument("SpdReward::segment_rewards: a segment of " + std::to_string(segment.steps) +
+                                " steps, " + std::to_string(segment.nodes) + " nodes and " +
+                                std::to_string(rewards.size()) + " reward slots (graphs have " +
+                                std::to_string(nodes_) + " nodes)");
+  RewardInfo info;
+  const int B = config_.target_batch, T = segment.steps;
+  if (T > B) return info;
+  for (int k = 0; k < config_.skills; ++k)
+    if (k != skill && caches_.size(k) < B) return info;
+
+  segment_graphs(zeta_, segment, current_);
+  const auto n = static_cast<gwot::Index>(nodes_);
+  targets_.resize(static_cast<std::size_t>(config_.skills - 1));
+  std::vector<gwot::GraphBatch<float>> others;
+  std::vector<int> skill_of;
+  for (int k = 0; k < config_.skills; ++k) {
+    if (k == skill) continue;
+    auto& buf = targets_[skill_of.size()];
+    buf.clear();
+    caches_.target_batch(k, B, config_.target_sampling, rng, buf);
+    others.push_back({buf.data(), B, n});
+    skill_of.push_back(k);
+  }
+  last_ = gwot::graph_set_discrepancy(gwot::GraphBatch<float>{current_.data(), T, n}, others, options_);
+
+  const auto beta_r = static_cast<float>(config_.beta_r);
+  double total = 0.0;
+  for (int t = 0; t < T; ++t) {
+    rewards[static_cast<std::size_t>(t)] = beta_r * last_.per_graph[t];
+    total += double(rewards[static_cast<std::size_t>(t)]);
+  }
+  info.rewarded = true;
+  info.nearest_skill = skill_of[static_cast<std::size_t>(last_.nearest)];
+  // The reference logs the optimally matched S_k* even when the rewards use rho(t) = t.
+  info.d_sp = config_.no_match ? last_.optimal_discrepancy : last_.discrepancy;
+  info.pseudo_return = total;
+  return info;
+}
+
+void SpdReward::save(std::ostream& out) const {
+  bin::write_tag(out, "spd.url.spd_reward.v1");
+  caches_.save(out);
+}
+
+void SpdReward::load(std::istream& in) {
+  bin::expect_tag(in, "spd.url.spd_reward.v1");
+  caches_.load(in);
+}
+
+}  // namespace spd::url

@@ -1,0 +1,44 @@
+#pragma once
+// Unsupervised pretraining (SPD, DIAYN, WURL): defaults of the SPD code for MPE
+// (../shared/spec/reference-implementation.md sections 1-3 and 7). Plain data.
+#include <string>
+
+namespace spd::url {
+
+enum class Algorithm { Spd, Diayn, Wurl };
+enum class SkillOrder { RoundRobin, Random };        // which skill plays the next episode
+enum class TargetSampling { Recent, Uniform };       // the target batch of another skill
+enum class GwValue { Squared, Root };                 // d_gw as the reference (squared) or its root
+enum class DiaynReward { Floored, Paper };            // max(log q, 10 log(1/Z)) or log q - log p(z)
+
+struct UrlConfig {
+  Algorithm algorithm = Algorithm::Spd;
+  int skills = 10;                    // Z: separate joint policies
+  SkillOrder skill_order = SkillOrder::RoundRobin;
+  long long t_start = 5000;           // global env steps that only fill the caches
+  double beta_r = 1.0;                // pseudo-reward scale (football: 10)
+  int cache_size = 10000;             // graphs (features) kept per skill
+  int target_batch = 50;              // B: graphs of each other skill a segment is compared with
+  TargetSampling target_sampling = TargetSampling::Recent;
+  int max_segment = 50;               // a segment is closed (and rewarded) at this length
+  // SPD: the proximal GW solver (reference: beta 0.1, 100 outer x 50 inner, tolerances 1e-3).
+  double gw_beta = 0.1;
+  int gw_outer_iterations = 100;
+  int gw_inner_iterations = 50;
+  double gw_outer_tol = 1e-3, gw_inner_tol = 1e-3;
+  // Ablations of the paper (Fig. 2).
+  bool sparse_return = false;         // the whole matched sum on the segment's last step
+  bool no_match = false;              // rho(t) = t instead of the optimal matching
+  int suboptimal_outer_iterations = 0;  // > 0: matching computed with this many outer iterations
+  GwValue gw_value = GwValue::Squared;
+  // DIAYN
+  DiaynReward diayn_reward = DiaynReward::Floored;
+  int disc_hidden = 256;
+  double disc_lr = 3e-4;
+  int disc_batch = 200;
+  // WURL
+  int wurl_projections = 5;
+  std::string validate() const;       // empty when valid, else a message naming the key
+};
+
+}  // namespace spd::url
