@@ -2,7 +2,9 @@
 # QMIX learns the downstream predator-prey task (issue 6's "shown to work"): plain QMIX on the
 # extrinsic reward of SPD's downstream MPE variant (3 predators controlled, uniformly random
 # prey, 1 landmark, 50 steps), pymarl sizes (GRU 64, batch 32), 200k environment steps, 3 seeds,
-# then one figure of the greedy test returns. Each run resumes if it was interrupted.
+# then one figure of the greedy test returns. Each run resumes if it was interrupted. One
+# thread per run: at these sizes a second core gains little, and it keeps runs steady when
+# other work shares the machine.
 #   scripts/experiments/qmix_mpe_downstream.sh [BUILD_DIR] [OUT_DIR]
 # Defaults: build/release, runs/qmix_mpe_downstream. Writes the figure to docs/results/.
 set -eu
@@ -19,7 +21,7 @@ for seed in 1 2 3; do
   else
     "$app" train --env mpe_tag --run-dir "$dir" env.preset=spd_downstream run.seed=$seed \
       run.t_max=200000 run.test_interval=10000 run.test_nepisode=32 \
-      qmix.rnn_hidden_dim=64 qmix.batch_size=32
+      qmix.rnn_hidden_dim=64 qmix.batch_size=32 run.threads=1
   fi
 done
 "$app" plot "$out/seed1" "$out/seed2" "$out/seed3" --y test_return_mean \

@@ -56,6 +56,7 @@ std::string AppConfig::validate() const {
     return "env.preset must be one of simple_tag_v2, spd, spd_downstream (got '" + env.preset + "')";
   if (std::string m = mpe.validate(); !m.empty()) return with_section("mpe", m);
   if (std::string m = qmix.validate(); !m.empty()) return with_section("qmix", m);
+  if (std::string m = url.validate(); !m.empty()) return with_section("url", m);
   return {};
 }
 

@@ -247,10 +247,17 @@ std::vector<ConfigKey> build_registry() {
   using envs::PreyControl;
   using marl::OptimizerKind;
   using marl::QmixConfig;
+  using url::Algorithm;
+  using url::DiaynReward;
+  using url::GwValue;
+  using url::SkillOrder;
+  using url::TargetSampling;
+  using url::UrlConfig;
   constexpr auto run = &AppConfig::run;
   constexpr auto env = &AppConfig::env;
   constexpr auto mpe = &AppConfig::mpe;
   constexpr auto qmix = &AppConfig::qmix;
+  constexpr auto url = &AppConfig::url;
   std::vector<ConfigKey> k;
   k.push_back(field_key("run.name", run, &RunConfig::name,
                         "run directory name under runs/ (empty: <env>-qmix-<date>-<time>)"));
@@ -315,6 +322,52 @@ std::vector<ConfigKey> build_registry() {
                         "environment steps of linear epsilon annealing"));
   k.push_back(field_key("qmix.bootstrap_time_limit", qmix, &QmixConfig::bootstrap_time_limit,
                         "bootstrap at the episode limit instead of treating it as terminal"));
+
+  k.push_back(choice_key("url.algorithm", url, &UrlConfig::algorithm, {"spd", "diayn", "wurl"},
+                         {Algorithm::Spd, Algorithm::Diayn, Algorithm::Wurl},
+                         "unsupervised reward of pretrain: SPD (GW of synergy graphs), DIAYN or WURL"));
+  k.push_back(field_key("url.skills", url, &UrlConfig::skills, "Z: skills, each a separate joint policy"));
+  k.push_back(choice_key("url.skill_order", url, &UrlConfig::skill_order, {"round_robin", "random"},
+                         {SkillOrder::RoundRobin, SkillOrder::Random},
+                         "which skill plays the next episode: in turn (reference) or drawn uniformly"));
+  k.push_back(field_key("url.t_start", url, &UrlConfig::t_start,
+                        "environment steps (all skills) that only fill the caches before any reward or update"));
+  k.push_back(field_key("url.beta_r", url, &UrlConfig::beta_r, "pseudo-reward scale (reference: 1 MPE, 10 football)"));
+  k.push_back(field_key("url.cache_size", url, &UrlConfig::cache_size, "graphs (features) kept per skill"));
+  k.push_back(field_key("url.target_batch", url, &UrlConfig::target_batch,
+                        "B: graphs of each other skill a segment is compared with"));
+  k.push_back(choice_key("url.target_sampling", url, &UrlConfig::target_sampling, {"recent", "uniform"},
+                         {TargetSampling::Recent, TargetSampling::Uniform},
+                         "target batch: the newest graphs of the other skill (reference) or a uniform draw"));
+  k.push_back(field_key("url.max_segment", url, &UrlConfig::max_segment,
+                        "steps after which a segment is closed and rewarded"));
+  k.push_back(field_key("url.gw_beta", url, &UrlConfig::gw_beta, "SPD: proximal GW regularisation weight"));
+  k.push_back(field_key("url.gw_outer_iterations", url, &UrlConfig::gw_outer_iterations,
+                        "SPD: proximal GW outer iterations (at most)"));
+  k.push_back(field_key("url.gw_inner_iterations", url, &UrlConfig::gw_inner_iterations,
+                        "SPD: Sinkhorn iterations per outer step (at most)"));
+  k.push_back(field_key("url.gw_outer_tol", url, &UrlConfig::gw_outer_tol,
+                        "SPD: outer tolerance (relative L1 change of the plan)"));
+  k.push_back(field_key("url.gw_inner_tol", url, &UrlConfig::gw_inner_tol,
+                        "SPD: Sinkhorn tolerance (relative L1 change of the dual)"));
+  k.push_back(field_key("url.sparse_return", url, &UrlConfig::sparse_return,
+                        "SPD ablation: the whole matched sum on the segment's last step"));
+  k.push_back(field_key("url.no_match", url, &UrlConfig::no_match,
+                        "SPD ablation: identity matching rho(t) = t instead of the optimal one"));
+  k.push_back(field_key("url.suboptimal_outer_iterations", url, &UrlConfig::suboptimal_outer_iterations,
+                        "SPD ablation: > 0 computes the matching with this many outer iterations"));
+  k.push_back(choice_key("url.gw_value", url, &UrlConfig::gw_value, {"squared", "root"},
+                         {GwValue::Squared, GwValue::Root},
+                         "SPD: d_gw as the squared-loss GW value (reference) or its square root"));
+  k.push_back(choice_key("url.diayn_reward", url, &UrlConfig::diayn_reward, {"floored", "paper"},
+                         {DiaynReward::Floored, DiaynReward::Paper},
+                         "DIAYN: max(log q, 10 log(1/Z)) (reference) or log q - log p(z) (paper)"));
+  k.push_back(field_key("url.disc_hidden", url, &UrlConfig::disc_hidden, "DIAYN: discriminator hidden width"));
+  k.push_back(field_key("url.disc_lr", url, &UrlConfig::disc_lr, "DIAYN: discriminator Adam learning rate"));
+  k.push_back(field_key("url.disc_batch", url, &UrlConfig::disc_batch,
+                        "DIAYN: samples per discriminator update (one per episode)"));
+  k.push_back(field_key("url.wurl_projections", url, &UrlConfig::wurl_projections,
+                        "WURL: random projections of the sliced transport estimate"));
   return k;
 }
 

@@ -6,6 +6,7 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,10 @@
 #include "cli/atomic_file.hpp"
 #include "cli/config.hpp"
 #include "cli/errors.hpp"
+#include "cli/evaluate_command.hpp"
 #include "cli/plot.hpp"
+#include "cli/pretrain_command.hpp"
+#include "cli/render.hpp"
 #include "cli/run_dir.hpp"
 #include "cli/train_command.hpp"
 #include "envs/replay.hpp"
@@ -31,6 +35,27 @@ struct TrainArgs {
   std::string env, config_file, run_dir;
   bool resume = false;
   std::vector<std::string> overrides;
+};
+
+struct PretrainArgs {
+  std::string env, algo, config_file, run_dir;
+  int skills = 0;  // 0: not given
+  bool resume = false;
+  std::vector<std::string> overrides;
+};
+
+struct EvaluateArgs {
+  std::vector<std::string> runs;
+  int episodes = 50, dsr_steps = 1000, dsp_repeats = 150, dsp_samples = 25, threads = 0;
+  std::string seed, out, json;  // seed: empty for each run's run.seed
+  bool force = false;
+};
+
+struct RenderArgs {
+  std::string run, seed, out;
+  int skill = -1;  // -1: not given
+  bool grid = false, force = false;
+  int episodes = 3;
 };
 
 struct ReplayArgs {
@@ -56,6 +81,23 @@ AppConfig build_config(const std::string& config_file, const std::string& env, c
   return config;
 }
 
+// The stored configuration of the run that --resume continues (run.t_max overrides only).
+AppConfig resume_config(const std::string& run_dir, const std::string& config_file, const std::string& env,
+                        const std::vector<std::string>& overrides) {
+  if (run_dir.empty()) throw UsageError("--resume needs --run-dir DIR (the run to continue)");
+  if (!config_file.empty())
+    throw UsageError("--resume takes the configuration from the run's config.toml; drop --config");
+  const fs::path dir = run_dir;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw UsageError("--resume: run directory '" + dir.string() + "' does not exist");
+  if (!fs::is_regular_file(dir / "config.toml", ec))
+    throw UsageError("--resume: '" + dir.string() + "' is not a run directory (no config.toml)");
+  AppConfig config = load_resume_config(dir / "config.toml", overrides);
+  if (!env.empty() && env != config.env.name)
+    throw UsageError("--resume: the run in '" + dir.string() + "' uses --env " + config.env.name + ", not " + env);
+  return config;
+}
+
 int train_command(const TrainArgs& args) {
   if (!args.resume) {
     const AppConfig config = build_config(args.config_file, args.env, args.overrides);
@@ -63,18 +105,86 @@ int train_command(const TrainArgs& args) {
     check_new_run_dir(dir);  // fail before any work; run_train checks again under its lock
     return run_train(config, dir, false);
   }
-  if (args.run_dir.empty()) throw UsageError("--resume needs --run-dir DIR (the run to continue)");
+  return run_train(resume_config(args.run_dir, args.config_file, args.env, args.overrides), args.run_dir, true);
+}
+
+std::string key_word(const AppConfig& config, const char* key) { return format_value(find_key(key)->get(config)); }
+
+// As build_config, with pretraining's default preset (spd: the prey is a learner agent, as in
+// the reference's pretraining) below every source, and --algo / --skills after --env.
+AppConfig build_pretrain_config(const PretrainArgs& args) {
+  std::vector<Assignment> assignments{Assignment{"env.preset", RawValue::of_text("spd"), "pretrain"}};
   if (!args.config_file.empty())
-    throw UsageError("--resume takes the configuration from the run's config.toml; drop --config");
-  const fs::path dir = args.run_dir;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw UsageError("--resume: run directory '" + dir.string() + "' does not exist");
-  if (!fs::is_regular_file(dir / "config.toml", ec))
-    throw UsageError("--resume: '" + dir.string() + "' is not a run directory (no config.toml)");
-  const AppConfig config = load_resume_config(dir / "config.toml", args.overrides);
-  if (!args.env.empty() && args.env != config.env.name)
-    throw UsageError("--resume: the run in '" + dir.string() + "' uses --env " + config.env.name + ", not " + args.env);
-  return run_train(config, dir, true);
+    for (Assignment& a : read_config_file(args.config_file)) assignments.push_back(std::move(a));
+  if (!args.env.empty()) assignments.push_back(Assignment{"env.name", RawValue::of_text(args.env), "--env"});
+  if (!args.algo.empty()) assignments.push_back(Assignment{"url.algorithm", RawValue::of_text(args.algo), "--algo"});
+  if (args.skills != 0)
+    assignments.push_back(Assignment{"url.skills", RawValue::of_integer(args.skills), "--skills"});
+  for (const std::string& o : args.overrides) assignments.push_back(parse_override(o));
+  AppConfig config = resolve_config(assignments);
+  require_valid(config);
+  return config;
+}
+
+int pretrain_command(const PretrainArgs& args) {
+  if (!args.resume) {
+    const AppConfig config = build_pretrain_config(args);
+    const fs::path dir =
+        args.run_dir.empty() ? default_run_dir(config, key_word(config, "url.algorithm")) : fs::path(args.run_dir);
+    check_new_run_dir(dir);  // fail before any work; run_pretrain checks again under its lock
+    return run_pretrain(config, dir, false);
+  }
+  const AppConfig config = resume_config(args.run_dir, args.config_file, args.env, args.overrides);
+  const std::string algorithm = key_word(config, "url.algorithm");
+  if (!args.algo.empty() && args.algo != algorithm)
+    throw UsageError("--resume: the run in '" + args.run_dir + "' uses --algo " + algorithm + ", not " + args.algo);
+  if (args.skills != 0 && args.skills != config.url.skills)
+    throw UsageError("--resume: the run in '" + args.run_dir + "' has --skills " + std::to_string(config.url.skills) +
+                     ", not " + std::to_string(args.skills));
+  return run_pretrain(config, args.run_dir, true);
+}
+
+std::optional<std::uint64_t> parse_seed(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  AppConfig scratch;
+  find_key("run.seed")->set(scratch, RawValue::of_text(text));  // run.seed's rules and messages
+  return scratch.run.seed;
+}
+
+int evaluate_command(const EvaluateArgs& args) {
+  EvaluateRequest request;
+  request.runs = args.runs;
+  request.options.episodes = args.episodes;
+  request.options.threads = args.threads;
+  request.options.dsr.steps = args.dsr_steps;
+  request.options.dsp.repeats = args.dsp_repeats;
+  request.options.dsp.samples = args.dsp_samples;
+  request.options.dsp.set.gw.num_threads = args.threads;
+  try {
+    request.seed = parse_seed(args.seed);
+  } catch (const UsageError& e) {
+    throw UsageError(std::string("--seed: ") + e.what());
+  }
+  request.out = args.out;
+  request.json = args.json;
+  request.force = args.force;
+  return run_evaluate(request);
+}
+
+int render_command(const RenderArgs& args) {
+  RenderRequest request;
+  request.run = args.run;
+  if (args.skill >= 0) request.skill = args.skill;
+  request.grid = args.grid;
+  request.episodes = args.episodes;
+  try {
+    request.seed = parse_seed(args.seed);
+  } catch (const UsageError& e) {
+    throw UsageError(std::string("--seed: ") + e.what());
+  }
+  request.out = args.out;
+  request.force = args.force;
+  return run_render(request);
 }
 
 int replay_command(const ReplayArgs& args) {
@@ -135,6 +245,59 @@ int run(int argc, char** argv) {
       "Precedence: struct defaults <- env.preset <- --config <- --env <- overrides; env.preset is\n"
       "applied before every explicit mpe.* key.");
 
+  PretrainArgs pretrain_args;
+  CLI::App* pretrain = app.add_subcommand("pretrain", "Discover skills without reward: SPD, DIAYN or WURL");
+  pretrain->add_option("--env", pretrain_args.env, "environment: mpe_tag (default: env.name of the configuration)");
+  pretrain->add_option("--algo", pretrain_args.algo, "spd | diayn | wurl (url.algorithm)");
+  pretrain->add_option("--skills", pretrain_args.skills, "Z, the number of skills (url.skills)")
+      ->check(CLI::PositiveNumber);
+  pretrain->add_option("--config", pretrain_args.config_file, "configuration file (.toml or .json)");
+  pretrain->add_option("--run-dir", pretrain_args.run_dir,
+                       "run directory (default: runs/<run.name>, or runs/<env>-<algo>-<date>-<time>)");
+  pretrain->add_flag("--resume", pretrain_args.resume,
+                     "continue the run in --run-dir from its last checkpoint (overrides: run.t_max only)");
+  pretrain->add_option("overrides", pretrain_args.overrides, kOverridesHelp);
+  pretrain->footer(
+      "Precedence: struct defaults <- env.preset (default here: spd) <- --config <- --env, --algo,\n"
+      "--skills <- overrides; env.preset is applied before every explicit mpe.* key.");
+
+  EvaluateArgs evaluate_args;
+  CLI::App* evaluate = app.add_subcommand("evaluate", "Score pretraining runs' skills: DSR and d_sp (Table 1)");
+  evaluate->add_option("runs", evaluate_args.runs, "pretraining run directories; LABEL:DIR groups by a label too")
+      ->required();
+  evaluate->add_option("--episodes", evaluate_args.episodes, "greedy episodes per skill")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  evaluate->add_option("--dsr-steps", evaluate_args.dsr_steps, "discriminator training steps (batches of 200)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  evaluate->add_option("--dsp-repeats", evaluate_args.dsp_repeats, "d_sp draws per skill")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  evaluate->add_option("--dsp-samples", evaluate_args.dsp_samples, "graphs per skill and d_sp draw")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  evaluate->add_option("--seed", evaluate_args.seed, "evaluation seed (default: each run's run.seed)");
+  evaluate->add_option("--threads", evaluate_args.threads, "worker threads (0 = all cores)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  evaluate->add_option("--out", evaluate_args.out, "Markdown report to write (default: standard output)");
+  evaluate->add_option("--json", evaluate_args.json, "JSON report to write");
+  evaluate->add_flag("--force", evaluate_args.force, "replace existing output files");
+
+  RenderArgs render_args;
+  CLI::App* render = app.add_subcommand("render", "Draw a pretraining run's skills as SVG trajectories");
+  render->add_option("run", render_args.run, "pretraining run directory")->required();
+  render->add_option("--skill", render_args.skill, "the skill to draw")->check(CLI::NonNegativeNumber);
+  render->add_flag("--grid", render_args.grid, "draw every skill, one panel each");
+  render->add_option("--episodes", render_args.episodes, "greedy episodes per skill")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  render->add_option("--seed", render_args.seed, "episode seed (default: the run's run.seed)");
+  render->add_option("--out", render_args.out,
+                     "SVG file to write (default: <run name>_skill_<K>.svg or <run name>_skills.svg)");
+  render->add_flag("--force", render_args.force, "replace an existing output file");
+
   ReplayArgs replay_args;
   CLI::App* replay = app.add_subcommand("replay", "Replay actions from a start state and write the trajectory");
   replay->add_option("--env", replay_args.env, "environment: mpe_tag")->capture_default_str();
@@ -175,6 +338,9 @@ int run(int argc, char** argv) {
   }
 
   if (*train) return train_command(train_args);
+  if (*pretrain) return pretrain_command(pretrain_args);
+  if (*evaluate) return evaluate_command(evaluate_args);
+  if (*render) return render_command(render_args);
   if (*replay) return replay_command(replay_args);
   if (*plot) {
     for (const std::string& r : plot_runs_args) plot_request.runs.emplace_back(r);

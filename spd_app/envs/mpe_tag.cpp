@@ -331,6 +331,16 @@ void MpeTagEnv::avail_actions(std::span<std::uint8_t> out) const {
   std::fill(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n), std::uint8_t{1});
 }
 
+void MpeTagEnv::synergy_positions(std::span<const float> observations, std::span<float> out) const {
+  const EnvSpec& s = spec();
+  if (observations.size() < std::size_t(s.n_agents) * s.obs_dim || out.size() < std::size_t(s.n_agents) * 2)
+    throw std::invalid_argument("MpeTagEnv::synergy_positions: observations or output too small");
+  for (int i = 0; i < s.n_agents; ++i) {
+    out[std::size_t(i) * 2] = observations[std::size_t(i) * s.obs_dim + 2];
+    out[std::size_t(i) * 2 + 1] = observations[std::size_t(i) * s.obs_dim + 3];
+  }
+}
+
 std::string MpeTagEnv::rng_state() const {
   std::ostringstream os;
   os << rng_;

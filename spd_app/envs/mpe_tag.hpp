@@ -67,6 +67,11 @@ class MpeTagEnv final : public MultiAgentEnv {
   // PettingZoo's state(): the learner agents' unpadded observations back to back.
   void state(std::span<float> out) const override;
   void avail_actions(std::span<std::uint8_t> out) const override;
+  // The learner agents are the synergy-graph nodes (SPD's MPE graphs: all 4 agents when the
+  // prey is learner-controlled); a node's position is its observation's own position (floats
+  // 2..3), as the reference reads obs[2:4].
+  int synergy_nodes() const override { return spec().n_agents; }
+  void synergy_positions(std::span<const float> observations, std::span<float> out) const override;
   std::string rng_state() const override;
   // Throws std::invalid_argument when the text is not a generator state.
   void set_rng_state(const std::string& state) override;

@@ -148,12 +148,17 @@ struct EvaluateOptions {
   std::string validate() const;
 };
 
+// Told a line after each phase (episodes, DSR, d_sp) with what it did and how long it took.
+using ProgressNote = std::function<void(const std::string& line)>;
+
 // Greedy episodes, DSR and d_sp of one run's skills, seeds derived from eval_seed. The caller
 // fills run, label, algorithm and run_seed.
 RunEvaluation evaluate_skills(const SkillPolicies& policies, const envs::MpeTagConfig& mpe,
-                              const EvaluateOptions& options, std::uint64_t eval_seed);
+                              const EvaluateOptions& options, std::uint64_t eval_seed,
+                              const ProgressNote& note = {});
 // The same on samples already collected (tests, other environments).
-RunEvaluation evaluate_samples(const EvaluationData& data, const EvaluateOptions& options, std::uint64_t eval_seed);
+RunEvaluation evaluate_samples(const EvaluationData& data, const EvaluateOptions& options, std::uint64_t eval_seed,
+                               const ProgressNote& note = {});
 
 struct MeanStd {
   double mean = 0.0, std = 0.0;  // std: population standard deviation (numpy's default)

@@ -73,24 +73,26 @@ RewardInfo SpdReward::segment_rewards(int skill, const SegmentView& segment, std
     if (k != skill && caches_.size(k) < B) return info;
 
   segment_graphs(zeta_, segment, current_);
+  current_gw_.assign(current_.begin(), current_.end());
   const auto n = static_cast<gwot::Index>(nodes_);
-  targets_.resize(static_cast<std::size_t>(config_.skills - 1));
-  std::vector<gwot::GraphBatch<float>> others;
+  targets_gw_.resize(static_cast<std::size_t>(config_.skills - 1));
+  std::vector<gwot::GraphBatch<double>> others;
   std::vector<int> skill_of;
   for (int k = 0; k < config_.skills; ++k) {
     if (k == skill) continue;
-    auto& buf = targets_[skill_of.size()];
-    buf.clear();
-    caches_.target_batch(k, B, config_.target_sampling, rng, buf);
+    target_.clear();
+    caches_.target_batch(k, B, config_.target_sampling, rng, target_);
+    auto& buf = targets_gw_[skill_of.size()];
+    buf.assign(target_.begin(), target_.end());
     others.push_back({buf.data(), B, n});
     skill_of.push_back(k);
   }
-  last_ = gwot::graph_set_discrepancy(gwot::GraphBatch<float>{current_.data(), T, n}, others, options_);
+  last_ = gwot::graph_set_discrepancy(gwot::GraphBatch<double>{current_gw_.data(), T, n}, others, options_);
 
-  const auto beta_r = static_cast<float>(config_.beta_r);
+  const double beta_r = config_.beta_r;
   double total = 0.0;
   for (int t = 0; t < T; ++t) {
-    rewards[static_cast<std::size_t>(t)] = beta_r * last_.per_graph[t];
+    rewards[static_cast<std::size_t>(t)] = static_cast<float>(beta_r * last_.per_graph[t]);
     total += double(rewards[static_cast<std::size_t>(t)]);
   }
   info.rewarded = true;

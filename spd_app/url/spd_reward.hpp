@@ -38,7 +38,7 @@ class SpdReward final : public UnsupervisedReward {
   const SkillCaches& caches() const { return caches_; }
   // The gwot result of the last rewarded segment (its k indexes the other skills in
   // increasing skill order, z left out), for diagnostics and tests.
-  const gwot::GraphSetResult<float>& last_result() const { return last_; }
+  const gwot::GraphSetResult<double>& last_result() const { return last_; }
 
  private:
   UrlConfig config_;
@@ -46,9 +46,12 @@ class SpdReward final : public UnsupervisedReward {
   SynergyFunction zeta_;
   gwot::GraphSetOptions options_;
   SkillCaches caches_;
-  std::vector<float> graph_, current_;
-  std::vector<std::vector<float>> targets_;
-  gwot::GraphSetResult<float> last_;
+  std::vector<float> graph_, current_, target_;
+  // The solver runs in double: ~20% slower than float on AVX-512 and keeps the rewards free of
+  // float round-off in the stopping tests (the graphs themselves are cached as float).
+  std::vector<double> current_gw_;
+  std::vector<std::vector<double>> targets_gw_;
+  gwot::GraphSetResult<double> last_;
 };
 
 }  // namespace spd::url

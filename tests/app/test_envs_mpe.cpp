@@ -503,3 +503,17 @@ TEST_CASE("envs: step rejects wrong action counts and values") {
   CHECK_THROWS_AS(env.reset_to(three_pos, four, one), std::invalid_argument);
   CHECK_THROWS_AS(env.reset_to(four, four, three_pos), std::invalid_argument);
 }
+
+TEST_CASE("envs: the synergy-graph nodes are the learner agents at their observed absolute positions") {
+  spd::envs::MpeTagEnv env(spd::envs::spd_tag_preset(), 3);
+  env.reset();
+  const auto& s = env.spec();
+  REQUIRE(env.synergy_nodes() == 4);
+  std::vector<float> obs(static_cast<std::size_t>(s.n_agents * s.obs_dim)), pos(8);
+  env.observations(obs);
+  env.synergy_positions(obs, pos);
+  for (int i = 0; i < 4; ++i) {
+    CHECK(pos[static_cast<std::size_t>(2 * i)] == doctest::Approx(env.world().pos(i).x));
+    CHECK(pos[static_cast<std::size_t>(2 * i + 1)] == doctest::Approx(env.world().pos(i).y));
+  }
+}

@@ -1,0 +1,67 @@
+// The `render` command: a pretraining run's skills drawn from fresh greedy episodes.
+#include <iostream>
+
+#include "cli/atomic_file.hpp"
+#include "cli/errors.hpp"
+#include "cli/evaluate_command.hpp"
+#include "cli/render.hpp"
+
+namespace spd::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string run_name(const fs::path& dir) {
+  fs::path p = dir;
+  if (p.filename().empty()) p = p.parent_path();  // "runs/a/"
+  std::error_code ec;
+  if (p.empty() || p.filename() == "." || p.filename() == "..") p = fs::weakly_canonical(p.empty() ? "." : p, ec);
+  return p.filename().string();
+}
+
+}  // namespace
+
+int run_render(const RenderRequest& request) {
+  if (request.grid == request.skill.has_value()) throw UsageError("render: give exactly one of --skill K and --grid");
+  if (request.episodes < 1) throw UsageError("--episodes must be >= 1 (got " + std::to_string(request.episodes) + ")");
+  const std::string name = run_name(request.run);
+  const fs::path out = !request.out.empty() ? request.out
+                       : request.grid       ? fs::path(name + "_skills.svg")
+                                            : fs::path(name + "_skill_" + std::to_string(*request.skill) + ".svg");
+  if (out.extension() != ".svg") throw UsageError("--out: '" + out.string() + "' must name a .svg file");
+  std::error_code ec;
+  if (fs::exists(out, ec) && !request.force)
+    throw UsageError("'" + out.string() + "' exists; use --force to replace it or --out to write elsewhere");
+
+  const PretrainingRun run = load_pretraining_run(request.run);
+  const int skills = static_cast<int>(run.policies.agents.size());
+  if (request.skill && (*request.skill < 0 || *request.skill >= skills))
+    throw UsageError("--skill " + std::to_string(*request.skill) + ": the run has skills 0 to " +
+                     std::to_string(skills - 1));
+  const std::uint64_t seed = request.seed.value_or(run.config.run.seed);
+  const std::string episodes = std::to_string(request.episodes) + " greedy episode" + (request.episodes == 1 ? "" : "s");
+
+  std::string svg;
+  if (request.skill) {
+    const auto tracks = record_skill_episodes(run.config.mpe, run.policies, *request.skill, request.episodes, seed);
+    svg = render_skill_svg(tracks, name + ": skill " + std::to_string(*request.skill) + " (" + run.algorithm + ", " +
+                                       episodes + ", seed " + std::to_string(seed) + ")");
+  } else {
+    std::vector<std::vector<EpisodeTrack>> tracks;
+    std::vector<std::string> titles;
+    for (int z = 0; z < skills; ++z) {
+      tracks.push_back(record_skill_episodes(run.config.mpe, run.policies, z, request.episodes, seed));
+      titles.push_back("skill " + std::to_string(z));
+    }
+    svg = render_skill_grid_svg(tracks, titles,
+                                name + ": " + std::to_string(skills) + " skills (" + run.algorithm + ", " + episodes +
+                                    " each, seed " + std::to_string(seed) + ")");
+  }
+  if (out.has_parent_path()) fs::create_directories(out.parent_path());
+  write_file_atomic(out, svg);
+  std::cout << "wrote " << out.string() << "\n";
+  return 0;
+}
+
+}  // namespace spd::cli

@@ -1,0 +1,23 @@
+#include "url/unsupervised_reward.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "url/diayn_reward.hpp"
+#include "url/spd_reward.hpp"
+#include "url/wurl_reward.hpp"
+
+namespace spd::url {
+
+std::unique_ptr<UnsupervisedReward> make_unsupervised_reward(const UrlConfig& config, int nodes) {
+  if (const std::string why = config.validate(); !why.empty())
+    throw std::invalid_argument("make_unsupervised_reward: " + why);
+  switch (config.algorithm) {
+    case Algorithm::Spd: return std::make_unique<SpdReward>(config, nodes);
+    case Algorithm::Diayn: return std::make_unique<DiaynDiscriminatorReward>(config, nodes);
+    case Algorithm::Wurl: return std::make_unique<WurlReward>(config, nodes);
+  }
+  throw std::invalid_argument("make_unsupervised_reward: unknown url.algorithm");
+}
+
+}  // namespace spd::url

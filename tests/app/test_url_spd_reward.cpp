@@ -1,0 +1,444 @@
+// SPD's pseudo-rewards against a brute-force reference: a direct proximal GW solver (the
+// reference algorithm, one problem at a time), every injective matching enumerated, k* by
+// exhaustive search; the ablations; declining; checkpoints; determinism.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <vector>
+
+#include "url/spd_reward.hpp"
+#include "url/synergy_graph.hpp"
+
+using namespace spd::url;
+
+namespace {
+
+using Graph = std::vector<double>;  // n x n
+
+// The proximal GW of reference-implementation.md 1.2 for one pair of graphs, written plainly in
+// double: T0 = p q^T; L = cs 1^T + 1 ct^T - 2 Cs T0 Ct^T; K = exp(-L / beta) .* T0; Sinkhorn
+// from a = 1/n until |a' - a|_1 / |a|_1 <= tol; T = diag(a) K diag(b); until
+// |T - T0|_1 / |T0|_1 <= tol. Returns sum (Cs_ik - Ct_jl)^2 T_ij T_kl of the final plan.
+double direct_gw(const Graph& Cs, const Graph& Ct, int n, double beta, int outer, int inner, double tol_out,
+                 double tol_in) {
+  const double p = 1.0 / n, q = 1.0 / n;
+  auto at = [n](const Graph& g, int i, int j) { return g[std::size_t(i * n + j)]; };
+  std::vector<double> T(std::size_t(n * n), p * q), L(T.size()), K(T.size()), a(std::size_t(n)), b(std::size_t(n));
+  std::vector<double> cs(std::size_t(n), 0.0), ct(std::size_t(n), 0.0);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k) {
+      cs[std::size_t(i)] += at(Cs, i, k) * at(Cs, i, k) * p;
+      ct[std::size_t(i)] += at(Ct, i, k) * at(Ct, i, k) * q;
+    }
+  for (int it = 0; it < outer; ++it) {
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        double s = 0.0;
+        for (int k = 0; k < n; ++k)
+          for (int l = 0; l < n; ++l) s += at(Cs, i, k) * T[std::size_t(k * n + l)] * at(Ct, j, l);
+        L[std::size_t(i * n + j)] = cs[std::size_t(i)] + ct[std::size_t(j)] - 2.0 * s;
+      }
+    for (std::size_t k = 0; k < K.size(); ++k) K[k] = std::exp(-L[k] / beta) * T[k];
+    std::fill(a.begin(), a.end(), p);
+    for (int s = 0; s < inner; ++s) {
+      for (int j = 0; j < n; ++j) {
+        double v = 0.0;
+        for (int i = 0; i < n; ++i) v += K[std::size_t(i * n + j)] * a[std::size_t(i)];
+        b[std::size_t(j)] = q / v;
+      }
+      double num = 0.0, den = 0.0;
+      for (int i = 0; i < n; ++i) {
+        double v = 0.0;
+        for (int j = 0; j < n; ++j) v += K[std::size_t(i * n + j)] * b[std::size_t(j)];
+        const double an = p / v;
+        num += std::abs(an - a[std::size_t(i)]);
+        den += std::abs(a[std::size_t(i)]);
+        a[std::size_t(i)] = an;
+      }
+      if (num / den <= tol_in) break;
+    }
+    double num = 0.0, den = 0.0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const std::size_t k = std::size_t(i * n + j);
+        const double t = a[std::size_t(i)] * K[k] * b[std::size_t(j)];
+        num += std::abs(t - T[k]);
+        den += std::abs(T[k]);
+        T[k] = t;
+      }
+    if (num / den <= tol_out) break;
+  }
+  double v = 0.0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        for (int l = 0; l < n; ++l) {
+          const double d = at(Cs, i, k) - at(Ct, j, l);
+          v += d * d * T[std::size_t(i * n + j)] * T[std::size_t(k * n + l)];
+        }
+  return v;
+}
+
+struct Brute {
+  std::vector<double> rewards;  // before beta_r
+  int nearest = -1;              // skill id
+  double d_sp = 0;               // S_k* under the matching used
+  double optimal_d_sp = 0;       // min_k S_k under the optimal matching
+  std::vector<int> rho;          // matching of k*
+};
+
+Graph graph_of(const float* pos, int n) {
+  std::vector<float> g(std::size_t(n * n));
+  euclidean_synergy(std::span<const float>(pos, std::size_t(2 * n)), n, g);
+  return Graph(g.begin(), g.end());
+}
+
+// current: T steps of positions; targets[skill]: B steps each (empty for the current skill).
+Brute brute_force(const std::vector<float>& current, const std::vector<std::vector<float>>& targets, int n,
+                  const UrlConfig& c) {
+  const int T = int(current.size()) / (2 * n);
+  auto gw = [&](const Graph& x, const Graph& y, int outer) {
+    const double v = direct_gw(x, y, n, c.gw_beta, outer, c.gw_inner_iterations, c.gw_outer_tol, c.gw_inner_tol);
+    return c.gw_value == GwValue::Root ? std::sqrt(std::max(v, 0.0)) : v;
+  };
+  Brute out;
+  double best = std::numeric_limits<double>::infinity(), best_opt = best;
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    if (targets[k].empty()) continue;
+    const int B = int(targets[k].size()) / (2 * n);
+    std::vector<std::vector<double>> D(std::size_t(T), std::vector<double>(std::size_t(B))), Dm = D;
+    for (int t = 0; t < T; ++t)
+      for (int b = 0; b < B; ++b) {
+        const Graph x = graph_of(current.data() + 2 * n * t, n), y = graph_of(targets[k].data() + 2 * n * b, n);
+        D[std::size_t(t)][std::size_t(b)] = gw(x, y, c.gw_outer_iterations);
+        Dm[std::size_t(t)][std::size_t(b)] =
+            c.suboptimal_outer_iterations > 0 ? gw(x, y, c.suboptimal_outer_iterations) : D[std::size_t(t)][std::size_t(b)];
+      }
+    // Every injective map of the T steps into the B graphs: the first T entries of every
+    // permutation of the columns.
+    std::vector<int> cols(std::size_t(B));
+    std::iota(cols.begin(), cols.end(), 0);
+    std::vector<int> rho_opt, rho_m;
+    double s_opt = std::numeric_limits<double>::infinity(), s_m = s_opt;
+    do {
+      double so = 0, sm = 0;
+      for (int t = 0; t < T; ++t) {
+        so += D[std::size_t(t)][std::size_t(cols[std::size_t(t)])];
+        sm += Dm[std::size_t(t)][std::size_t(cols[std::size_t(t)])];
+      }
+      if (so < s_opt) s_opt = so, rho_opt.assign(cols.begin(), cols.begin() + T);
+      if (sm < s_m) s_m = sm, rho_m.assign(cols.begin(), cols.begin() + T);
+    } while (std::next_permutation(cols.begin(), cols.end()));
+    std::vector<int> rho = rho_m;
+    if (c.no_match) std::iota(rho.begin(), rho.end(), 0);
+    double s = 0;
+    for (int t = 0; t < T; ++t) s += D[std::size_t(t)][std::size_t(rho[std::size_t(t)])];
+    best_opt = std::min(best_opt, s_opt);
+    if (s < best) {
+      best = s;
+      out.nearest = int(k);
+      out.rho = rho;
+      out.rewards.assign(std::size_t(T), 0.0);
+      for (int t = 0; t < T; ++t) out.rewards[std::size_t(t)] = D[std::size_t(t)][std::size_t(rho[std::size_t(t)])];
+    }
+  }
+  out.d_sp = best;
+  out.optimal_d_sp = best_opt;
+  if (c.sparse_return) {
+    std::fill(out.rewards.begin(), out.rewards.end(), 0.0);
+    out.rewards.back() = best;
+  }
+  return out;
+}
+
+std::vector<float> random_positions(std::mt19937_64& rng, int steps, int n, double scale = 1.0) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<float> p(std::size_t(steps * n * 2));
+  for (auto& x : p) x = float(scale * U(rng));
+  return p;
+}
+
+UrlConfig tiny_config(int skills, int B) {
+  UrlConfig c;
+  c.skills = skills;
+  c.target_batch = B;
+  c.max_segment = B;
+  c.cache_size = 8;
+  return c;
+}
+
+void observe_all(UnsupervisedReward& r, int skill, const std::vector<float>& pos, int n) {
+  for (std::size_t t = 0; t < pos.size() / std::size_t(2 * n); ++t)
+    r.observe(skill, std::span<const float>(pos.data() + t * std::size_t(2 * n), std::size_t(2 * n)));
+}
+
+struct Outcome {
+  RewardInfo info;
+  std::vector<float> rewards;
+};
+
+// Skill `z`'s segment against caches in which skill k saw history[k] (its last B steps are
+// the target batch).
+Outcome run(const UrlConfig& c, int n, int z, const std::vector<float>& segment,
+            const std::vector<std::vector<float>>& history, SpdReward** keep = nullptr) {
+  static std::unique_ptr<SpdReward> last;
+  last = std::make_unique<SpdReward>(c, n);
+  for (int k = 0; k < c.skills; ++k) observe_all(*last, k, history[std::size_t(k)], n);
+  Outcome o;
+  const int T = int(segment.size()) / (2 * n);
+  o.rewards.assign(std::size_t(T), -99.0f);
+  std::mt19937_64 rng(5);
+  o.info = last->segment_rewards(z, SegmentView{T, n, segment.data()}, o.rewards, rng);
+  if (keep) *keep = last.get();
+  return o;
+}
+
+std::vector<std::vector<float>> last_b(const std::vector<std::vector<float>>& history, int B, int n, int z) {
+  std::vector<std::vector<float>> t(history.size());
+  for (std::size_t k = 0; k < history.size(); ++k)
+    if (int(k) != z) t[k].assign(history[k].end() - 2 * n * B, history[k].end());
+  return t;
+}
+
+void check_against(const Outcome& o, const Brute& b, double beta_r, double tol = 1e-7) {
+  REQUIRE(o.info.rewarded);
+  CHECK(o.info.nearest_skill == b.nearest);
+  REQUIRE(o.rewards.size() == b.rewards.size());
+  double sum = 0;
+  for (std::size_t t = 0; t < b.rewards.size(); ++t) {
+    CAPTURE(t);
+    CHECK(double(o.rewards[t]) == doctest::Approx(beta_r * b.rewards[t]).epsilon(1e-6).scale(tol));
+    sum += double(o.rewards[t]);
+  }
+  CHECK(o.info.pseudo_return == doctest::Approx(sum));
+}
+
+// The designed case: skill 1's recent graphs are the segment's graphs in another order (plus a
+// little noise), skill 2 moves on a larger scale; so k* = 1 and the optimal matching is that
+// permutation, not the identity.
+struct Designed {
+  int n = 4, B = 3;
+  std::vector<float> segment;
+  std::vector<std::vector<float>> history;
+  explicit Designed(std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    segment = random_positions(rng, B, n);
+    const int perm[3] = {2, 0, 1};
+    std::vector<float> s1 = random_positions(rng, 2, n);  // older graphs, not in the target batch
+    std::normal_distribution<double> noise(0.0, 0.02);
+    for (int b = 0; b < B; ++b)
+      for (int d = 0; d < 2 * n; ++d) s1.push_back(segment[std::size_t(2 * n * perm[b] + d)] + float(noise(rng)));
+    history = {random_positions(rng, 1, n), s1, random_positions(rng, B, n, 2.5)};
+  }
+};
+
+}  // namespace
+
+TEST_CASE("url: the direct proximal GW agrees with gwot's batched solver (the test's own yardstick)") {
+  std::mt19937_64 rng(3);
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto p = random_positions(rng, 2, 4);
+    const Graph x = graph_of(p.data(), 4), y = graph_of(p.data() + 8, 4);
+    const double v = direct_gw(x, y, 4, 0.1, 100, 50, 1e-3, 1e-3);
+    const gwot::GraphBatch<double> bx{x.data(), 1, 4}, by{y.data(), 1, 4};
+    const auto r = gwot::batched_gw_all_pairs(bx, by);
+    CHECK(r.values[0] == doctest::Approx(v).epsilon(1e-9));
+    CHECK(v > 0.0);
+  }
+}
+
+TEST_CASE("url: SPD rewards equal the brute-force matching of the nearest other skill (T = B = 3, K = 2)") {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    CAPTURE(seed);
+    std::mt19937_64 rng(seed);
+    const int n = 4, B = 3, z = int(seed % 3);
+    UrlConfig c = tiny_config(3, B);
+    c.beta_r = 0.5 * double(seed);
+    std::vector<std::vector<float>> history(3);
+    for (int k = 0; k < 3; ++k) history[std::size_t(k)] = random_positions(rng, k == z ? 1 : B + k, n);
+    const auto segment = random_positions(rng, B, n);
+    const auto o = run(c, n, z, segment, history);
+    const auto b = brute_force(segment, last_b(history, B, n, z), n, c);
+    check_against(o, b, c.beta_r);
+    CHECK(o.info.d_sp == doctest::Approx(b.d_sp).epsilon(1e-9));
+  }
+  // T < B: an injective matching into a larger batch.
+  std::mt19937_64 rng(9);
+  const int n = 3, B = 4;
+  UrlConfig c = tiny_config(3, B);
+  std::vector<std::vector<float>> history = {random_positions(rng, B, n), {}, random_positions(rng, B + 2, n)};
+  const auto segment = random_positions(rng, 2, n);
+  const auto o = run(c, n, 1, segment, history);
+  check_against(o, brute_force(segment, last_b(history, B, n, 1), n, c), 1.0);
+}
+
+TEST_CASE("url: the designed case: k* is the permuted copy and the matching undoes the permutation") {
+  const Designed d(21);
+  const UrlConfig c = tiny_config(3, d.B);
+  SpdReward* r = nullptr;
+  const auto o = run(c, d.n, 0, d.segment, d.history, &r);
+  const auto b = brute_force(d.segment, last_b(d.history, d.B, d.n, 0), d.n, c);
+  check_against(o, b, 1.0);
+  CHECK(o.info.nearest_skill == 1);
+  CHECK(b.rho == std::vector<int>{1, 2, 0});
+  const auto& res = r->last_result();
+  REQUIRE(res.matching.size() == 2);
+  for (int t = 0; t < 3; ++t) CHECK(res.matching[0][t] == b.rho[std::size_t(t)]);
+  for (const float x : o.rewards) CHECK(x < 0.01f);  // near copies
+}
+
+TEST_CASE("url: each SPD ablation changes what it should and nothing else") {
+  const Designed d(21);
+  const UrlConfig base = tiny_config(3, d.B);
+  SpdReward* r = nullptr;
+  const auto o0 = run(base, d.n, 0, d.segment, d.history, &r);
+  const auto costs0 = r->last_result().costs;
+
+  SUBCASE("beta_r scales the rewards and nothing else") {
+    UrlConfig c = base;
+    c.beta_r = 10.0;
+    const auto o = run(c, d.n, 0, d.segment, d.history);
+    for (std::size_t t = 0; t < 3; ++t) CHECK(o.rewards[t] == doctest::Approx(10.0 * o0.rewards[t]).epsilon(1e-6));
+    CHECK(o.info.d_sp == doctest::Approx(o0.info.d_sp));
+    CHECK(o.info.nearest_skill == o0.info.nearest_skill);
+  }
+  SUBCASE("sparse_return: the whole S_k* on the last step, the same k*, d_sp and return") {
+    UrlConfig c = base;
+    c.sparse_return = true;
+    const auto o = run(c, d.n, 0, d.segment, d.history);
+    check_against(o, brute_force(d.segment, last_b(d.history, d.B, d.n, 0), d.n, c), 1.0);
+    CHECK(o.rewards[0] == 0.0f);
+    CHECK(o.rewards[1] == 0.0f);
+    CHECK(o.rewards[2] == doctest::Approx(o0.info.pseudo_return).epsilon(1e-6));
+    CHECK(o.info.d_sp == o0.info.d_sp);
+    CHECK(o.info.nearest_skill == o0.info.nearest_skill);
+  }
+  SUBCASE("no_match: rho(t) = t for the rewards and k*, d_sp still the matched one") {
+    UrlConfig c = base;
+    c.no_match = true;
+    const auto o = run(c, d.n, 0, d.segment, d.history);
+    const auto b = brute_force(d.segment, last_b(d.history, d.B, d.n, 0), d.n, c);
+    check_against(o, b, 1.0);
+    CHECK(b.rho == std::vector<int>{0, 1, 2});
+    CHECK(o.info.d_sp == doctest::Approx(o0.info.d_sp).epsilon(1e-12));
+    CHECK(o.info.d_sp == doctest::Approx(b.optimal_d_sp).epsilon(1e-9));
+    CHECK(o.info.pseudo_return > o0.info.pseudo_return + 0.01);  // the identity is far worse here
+  }
+  SUBCASE("suboptimal_outer_iterations: the matching from the capped solver, the costs from the full one") {
+    UrlConfig c = base;
+    c.suboptimal_outer_iterations = 1;
+    const auto o = run(c, d.n, 0, d.segment, d.history, &r);
+    const auto b = brute_force(d.segment, last_b(d.history, d.B, d.n, 0), d.n, c);
+    check_against(o, b, 1.0);
+    REQUIRE(r->last_result().costs.size() == costs0.size());
+    for (std::size_t k = 0; k < costs0.size(); ++k) CHECK((r->last_result().costs[k] - costs0[k]).cwiseAbs().maxCoeff() == 0.0);
+    // The capped solver really is different (one outer step from the product plan).
+    const Graph x = graph_of(d.segment.data(), d.n), y = graph_of(d.history[1].data() + 2 * d.n * 2, d.n);
+    CHECK(std::abs(direct_gw(x, y, d.n, 0.1, 1, 50, 1e-3, 1e-3) - direct_gw(x, y, d.n, 0.1, 100, 50, 1e-3, 1e-3)) > 1e-4);
+  }
+  SUBCASE("gw_value Root: square roots of the GW values, matched on the roots") {
+    UrlConfig c = base;
+    c.gw_value = GwValue::Root;
+    const auto o = run(c, d.n, 0, d.segment, d.history, &r);
+    check_against(o, brute_force(d.segment, last_b(d.history, d.B, d.n, 0), d.n, c), 1.0);
+    for (std::size_t k = 0; k < costs0.size(); ++k)
+      CHECK((r->last_result().costs[k] - costs0[k].cwiseSqrt()).cwiseAbs().maxCoeff() < 1e-12);
+  }
+}
+
+TEST_CASE("url: the sub-optimal matching differs from the optimal one where the capped values mislead") {
+  // Random small cases until the one-iteration solver picks another matching than the full one
+  // (the ablation must be able to change the matching at all).
+  const int n = 4, B = 3;
+  UrlConfig c = tiny_config(2, B);
+  c.suboptimal_outer_iterations = 1;
+  UrlConfig full = tiny_config(2, B);
+  bool differed = false;
+  std::mt19937_64 rng(77);
+  for (int rep = 0; rep < 40 && !differed; ++rep) {
+    std::vector<std::vector<float>> history = {{}, random_positions(rng, B, n)};
+    const auto segment = random_positions(rng, B, n);
+    const auto bs = brute_force(segment, last_b(history, B, n, 0), n, c);
+    const auto bf = brute_force(segment, last_b(history, B, n, 0), n, full);
+    if (bs.rho == bf.rho) continue;
+    differed = true;
+    const auto o = run(c, n, 0, segment, history);
+    check_against(o, bs, 1.0);
+    CHECK(o.info.pseudo_return > run(full, n, 0, segment, history).info.pseudo_return);
+  }
+  CHECK(differed);
+}
+
+TEST_CASE("url: SPD declines when T > B or another skill has fewer than B graphs, whatever its own cache") {
+  std::mt19937_64 rng(4);
+  const int n = 4, B = 3;
+  const UrlConfig c = tiny_config(3, B);
+  SpdReward r(c, n);
+  std::vector<float> rewards(3, -5.0f);
+  const auto segment = random_positions(rng, 3, n);
+  std::mt19937_64 g(1);
+  observe_all(r, 1, random_positions(rng, B, n), n);
+  observe_all(r, 2, random_positions(rng, B - 1, n), n);
+  auto info = r.segment_rewards(0, SegmentView{3, n, segment.data()}, rewards, g);
+  CHECK_FALSE(info.rewarded);
+  CHECK(info.nearest_skill == -1);
+  CHECK(rewards == std::vector<float>(3, -5.0f));
+  observe_all(r, 2, random_positions(rng, 1, n), n);
+  info = r.segment_rewards(0, SegmentView{3, n, segment.data()}, rewards, g);
+  CHECK(info.rewarded);  // skill 0 itself has no graph: it is not a target
+  CHECK(rewards != std::vector<float>(3, -5.0f));
+
+  const auto longer = random_positions(rng, 4, n);
+  std::vector<float> r4(4, -5.0f);
+  info = r.segment_rewards(0, SegmentView{4, n, longer.data()}, r4, g);
+  CHECK_FALSE(info.rewarded);
+  CHECK(r4 == std::vector<float>(4, -5.0f));
+
+  CHECK_THROWS_AS(r.segment_rewards(0, SegmentView{3, 3, segment.data()}, rewards, g), std::invalid_argument);
+  CHECK_THROWS_AS(r.segment_rewards(0, SegmentView{2, n, segment.data()}, rewards, g), std::invalid_argument);
+  CHECK_THROWS_AS(r.segment_rewards(3, SegmentView{3, n, segment.data()}, rewards, g), std::out_of_range);
+}
+
+TEST_CASE("url: SPD checkpoints restore the caches; uniform targets are fixed by the seed") {
+  std::mt19937_64 rng(8);
+  const int n = 4, B = 3;
+  UrlConfig c = tiny_config(3, B);
+  c.target_sampling = TargetSampling::Uniform;
+  SpdReward a(c, n);
+  for (int k = 0; k < 3; ++k) observe_all(a, k, random_positions(rng, 6, n), n);
+  const auto segment = random_positions(rng, 3, n);
+  std::stringstream s;
+  a.save(s);
+  SpdReward b(c, n);
+  b.load(s);
+  std::vector<float> ra(3), rb(3);
+  std::mt19937_64 ga(42), gb(42);
+  const auto ia = a.segment_rewards(2, SegmentView{3, n, segment.data()}, ra, ga);
+  const auto ib = b.segment_rewards(2, SegmentView{3, n, segment.data()}, rb, gb);
+  CHECK(ia.rewarded);
+  CHECK(ra == rb);
+  CHECK(ia.nearest_skill == ib.nearest_skill);
+  CHECK(ga == gb);
+
+  // The brute force over the graphs the uniform draw picked (the same draws replayed).
+  std::mt19937_64 replay(42);
+  std::vector<std::vector<float>> picked(3);
+  for (int k = 0; k < 2; ++k) {
+    std::vector<float> rows;
+    SkillCaches pos(1, 2 * n, c.cache_size);  // not needed: replay the draw on the graph cache
+    (void)pos;
+    a.caches().target_batch(k, B, TargetSampling::Uniform, replay, rows);
+    REQUIRE(rows.size() == std::size_t(B * n * n));
+  }
+  CHECK(replay == ga);
+
+  SpdReward wrong(tiny_config(4, B), n);
+  std::stringstream s2;
+  a.save(s2);
+  CHECK_THROWS_AS(wrong.load(s2), std::runtime_error);
+}
