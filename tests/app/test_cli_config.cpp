@@ -111,12 +111,14 @@ TEST_CASE("cli: the registry has one key per field and each key writes only its 
     CHECK(!k.doc.empty());
     CHECK(find_key(k.name) == &k);
   }
-  // RunConfig 9 fields, EnvSelection 2, MpeTagConfig 7, QmixConfig 23 (adam_*/rmsprop_* count singly).
+  // RunConfig 9 fields, EnvSelection 2, MpeTagConfig 7, QmixConfig 23 (adam_*/rmsprop_* count singly),
+  // UrlConfig 23 (gw_outer_tol/gw_inner_tol count singly).
   CHECK(per_section["run"] == 9);
   CHECK(per_section["env"] == 2);
   CHECK(per_section["mpe"] == 7);
   CHECK(per_section["qmix"] == 23);
-  CHECK(per_section.size() == 4);
+  CHECK(per_section["url"] == 23);
+  CHECK(per_section.size() == 5);
   CHECK(find_key("qmix.nope") == nullptr);
 
   const AppConfig base;
@@ -127,6 +129,43 @@ TEST_CASE("cli: the registry has one key per field and each key writes only its 
     CHECK(config_differences(base, changed) == std::vector<std::string>{k.name});
     CHECK(format_value(k.get(changed)) == other_value(k, base) );
   }
+}
+
+TEST_CASE("cli: url keys hold UrlConfig, enums as words, and round trip through dump_toml") {
+  const AppConfig defaults;
+  CHECK(config_differences(defaults, AppConfig{}).empty());
+  CHECK(format_value(find_key("url.algorithm")->get(defaults)) == "spd");
+  CHECK(type_label(*find_key("url.algorithm")) == "spd|diayn|wurl");
+  CHECK(type_label(*find_key("url.skill_order")) == "round_robin|random");
+  CHECK(type_label(*find_key("url.target_sampling")) == "recent|uniform");
+  CHECK(type_label(*find_key("url.gw_value")) == "squared|root");
+  CHECK(type_label(*find_key("url.diayn_reward")) == "floored|paper");
+  CHECK(find_key("url.t_start")->type == KeyType::Int64);
+
+  const AppConfig c = with_overrides({"url.algorithm=diayn", "url.skills=4", "url.skill_order=random",
+                                      "url.target_sampling=uniform", "url.diayn_reward=paper", "url.t_start=123",
+                                      "url.disc_lr=0.01", "url.wurl_projections=9"});
+  CHECK(c.url.algorithm == spd::url::Algorithm::Diayn);
+  CHECK(c.url.skills == 4);
+  CHECK(c.url.skill_order == spd::url::SkillOrder::Random);
+  CHECK(c.url.target_sampling == spd::url::TargetSampling::Uniform);
+  CHECK(c.url.diayn_reward == spd::url::DiaynReward::Paper);
+  CHECK(c.url.t_start == 123);
+  CHECK(c.url.disc_lr == 0.01);
+  CHECK(c.url.wurl_projections == 9);
+  const std::string text = dump_toml(c);
+  CHECK(text.find("\n[url]\nalgorithm = \"diayn\"") != std::string::npos);
+  TempDir tmp;
+  const AppConfig back = resolve_config(read_config_file(tmp.write("c.toml", text)));
+  CHECK(config_differences(c, back).empty());
+  CHECK(back.url.skill_order == spd::url::SkillOrder::Random);
+
+  CHECK(override_error("url.algorithm=DIAYN") == "url.algorithm: expected one of spd|diayn|wurl, got 'DIAYN'");
+  CHECK(override_error("url.gw_value=sqrt") == "url.gw_value: expected one of squared|root, got 'sqrt'");
+  // AppConfig::validate reaches UrlConfig::validate, and its message keeps the key.
+  const std::vector<std::string> one_skill{"url.skills=1"};
+  CHECK(starts_with(message_of([&] { load_config(std::nullopt, one_skill); }),
+                    "invalid configuration: url.skills must be >= 2"));
 }
 
 TEST_CASE("cli: env.preset applies before explicit mpe keys, wherever they come") {
