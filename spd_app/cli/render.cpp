@@ -152,7 +152,7 @@ std::string draw_panel(const std::vector<EpisodeTrack>& episodes, const View& vi
   return s;
 }
 
-// One row of swatches: every agent of the episodes, the landmark, and how to read time.
+// A row of swatches (every agent of the episodes, the landmark) and below it how to read time.
 std::string draw_legend(const std::vector<EpisodeTrack>& episodes, double left, double y) {
   std::string s;
   double x = left;
@@ -173,8 +173,8 @@ std::string draw_legend(const std::vector<EpisodeTrack>& episodes, double left, 
       swatch(agent_colour(agent_number(t, predators)), kind + std::to_string(t.index));
     }
   if (landmark) swatch(kLandmarkColour, "landmark");
-  s += "<text x=\"" + num(x) + "\" y=\"" + num(y) +
-       "\" font-size=\"11\" fill=\"#555\">fainter = earlier; outlined = last state</text>\n";
+  s += "<text x=\"" + num(left) + "\" y=\"" + num(y + 16) +
+       "\" font-size=\"11\" fill=\"#555\">a disc per state, fainter = earlier; outlined = the last state</text>\n";
   return s;
 }
 
@@ -223,7 +223,7 @@ std::vector<EpisodeTrack> record_skill_episodes(const envs::MpeTagConfig& mpe, c
 
 std::string render_skill_svg(const std::vector<EpisodeTrack>& episodes, const std::string& title) {
   const double size = 520, left = 48, top = title.empty() ? 20 : 44;
-  const double width = left + size + 24, height = top + size + 60;
+  const double width = left + size + 24, height = top + size + 76;
   const View view = fit_view({&episodes});
   std::string svg = svg_open(width, height);
   if (!title.empty())
@@ -244,7 +244,7 @@ std::string render_skill_grid_svg(const std::vector<std::vector<EpisodeTrack>>& 
   const int cols = std::max(1, std::min(n, 5)), rows = std::max(1, (n + cols - 1) / cols);
   const double size = 230, gap_x = 50, gap_y = 56, left = 44, top = title.empty() ? 30 : 58;
   const double width = left + cols * size + (cols - 1) * gap_x + 20;
-  const double height = top + rows * size + (rows - 1) * gap_y + 64;
+  const double height = top + rows * size + (rows - 1) * gap_y + 80;
   std::vector<const std::vector<EpisodeTrack>*> all;
   for (const auto& s : skills) all.push_back(&s);
   const View view = fit_view(all);

@@ -11,7 +11,7 @@
 #include <span>
 #include <vector>
 
-#include "gwot/graph_set.hpp"
+#include <gwot/graph_set.hpp>
 #include "url/graph_cache.hpp"
 #include "url/synergy_graph.hpp"
 #include "url/unsupervised_reward.hpp"

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -393,7 +394,10 @@ TEST_CASE("cli: config --list lists every key with type, default and doc") {
     CHECK(line.find(type_label(k)) != std::string::npos);
     CHECK(line.find(k.doc) != std::string::npos);
   }
-  CHECK(text.find("run.t_max                    int64") != std::string::npos);
+  // The type column starts two spaces after the longest key.
+  std::size_t longest = 0;
+  for (const ConfigKey& k : config_keys()) longest = std::max(longest, k.name.size());
+  CHECK(text.find("\nrun.t_max" + std::string(longest - 9 + 2, ' ') + "int64 ") != std::string::npos);
   CHECK(text.find("adam|rmsprop") != std::string::npos);
 
   const std::string md = list_keys(true);
@@ -441,4 +445,38 @@ TEST_CASE("cli: spd_app exits 2 with a message for usage and configuration error
   CHECK(err.find("only run.t_max may be overridden") != std::string::npos);
   CHECK(run_exe("train --resume --run-dir " + tmp.path.string() + " --config x.toml", &err) == 2);
   CHECK(err.find("drop --config") != std::string::npos);
+}
+
+TEST_CASE("cli: pretrain maps --algo and --skills to url keys and starts from the spd preset") {
+  TempDir tmp;
+  std::string err;
+  const std::string tiny =
+      " run.t_max=300 url.t_start=100 qmix.rnn_hidden_dim=8 qmix.batch_size=2 qmix.buffer_size=10"
+      " run.test_interval=1000 run.test_nepisode=1 run.checkpoint_interval=1000 run.threads=1";
+  const fs::path dir = tmp.path / "run";
+  REQUIRE(run_exe("pretrain --env mpe_tag --algo wurl --skills 3 --run-dir " + dir.string() + tiny, &err) == 0);
+  const AppConfig stored = resolve_config(read_config_file(dir / "config.toml"));
+  CHECK(stored.env.preset == "spd");
+  CHECK(same_mpe(stored.mpe, spd::envs::spd_tag_preset()));
+  CHECK(stored.url.algorithm == spd::url::Algorithm::Wurl);
+  CHECK(stored.url.skills == 3);
+  // A preset given by the user wins over pretrain's default.
+  const fs::path other = tmp.path / "other";
+  REQUIRE(run_exe("pretrain --algo diayn --skills 2 env.preset=spd_downstream --run-dir " + other.string() + tiny) == 0);
+  CHECK(resolve_config(read_config_file(other / "config.toml")).env.preset == "spd_downstream");
+
+  CHECK(run_exe("pretrain --algo foo", &err) == 2);
+  CHECK(err == "spd_app: error: --algo: url.algorithm: expected one of spd|diayn|wurl, got 'foo'\n");
+  CHECK(run_exe("pretrain --skills 1", &err) == 2);
+  CHECK(starts_with(err, "spd_app: error: invalid configuration: url.skills must be >= 2"));
+  CHECK(run_exe("pretrain --run-dir " + dir.string(), &err) == 2);
+  CHECK(err.find("already exists and is not empty; use --resume") != std::string::npos);
+  CHECK(run_exe("pretrain --resume", &err) == 2);
+  CHECK(err == "spd_app: error: --resume needs --run-dir DIR (the run to continue)\n");
+  CHECK(run_exe("pretrain --resume --run-dir " + dir.string() + " --algo spd", &err) == 2);
+  CHECK(err.find("uses --algo wurl, not spd") != std::string::npos);
+  CHECK(run_exe("pretrain --resume --run-dir " + dir.string() + " --skills 4", &err) == 2);
+  CHECK(err.find("has --skills 3, not 4") != std::string::npos);
+  CHECK(run_exe("pretrain --resume --run-dir " + dir.string() + " url.skills=4", &err) == 2);
+  CHECK(err.find("only run.t_max may be overridden") != std::string::npos);
 }

@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <random>
 #include <sstream>
+#include <tuple>
 #include <vector>
 
 #include "url/spd_reward.hpp"
@@ -18,55 +20,66 @@ using namespace spd::url;
 
 namespace {
 
+// A function call, unlike std::size_t(n), cannot turn a declaration into a vexing parse.
+constexpr std::size_t sz(long long i) { return static_cast<std::size_t>(i); }
+
 using Graph = std::vector<double>;  // n x n
 
 // The proximal GW of reference-implementation.md 1.2 for one pair of graphs, written plainly in
 // double: T0 = p q^T; L = cs 1^T + 1 ct^T - 2 Cs T0 Ct^T; K = exp(-L / beta) .* T0; Sinkhorn
 // from a = 1/n until |a' - a|_1 / |a|_1 <= tol; T = diag(a) K diag(b); until
-// |T - T0|_1 / |T0|_1 <= tol. Returns sum (Cs_ik - Ct_jl)^2 T_ij T_kl of the final plan.
+// |T - T0|_1 / |T0|_1 <= tol (each problem stopped by its own test, gwot's PerProblem). Returns sum (Cs_ik - Ct_jl)^2 T_ij T_kl of the final plan.
 double direct_gw(const Graph& Cs, const Graph& Ct, int n, double beta, int outer, int inner, double tol_out,
                  double tol_in) {
   const double p = 1.0 / n, q = 1.0 / n;
-  auto at = [n](const Graph& g, int i, int j) { return g[std::size_t(i * n + j)]; };
-  std::vector<double> T(std::size_t(n * n), p * q), L(T.size()), K(T.size()), a(std::size_t(n)), b(std::size_t(n));
-  std::vector<double> cs(std::size_t(n), 0.0), ct(std::size_t(n), 0.0);
+  auto at = [n](const Graph& g, int i, int j) { return g[sz(i * n + j)]; };
+  std::vector<double> T(sz(n * n), p * q), L(T.size()), K(T.size()), a(static_cast<std::size_t>(n)), b(static_cast<std::size_t>(n));
+  std::vector<double> cs(static_cast<std::size_t>(n), 0.0), ct(static_cast<std::size_t>(n), 0.0);
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < n; ++k) {
-      cs[std::size_t(i)] += at(Cs, i, k) * at(Cs, i, k) * p;
-      ct[std::size_t(i)] += at(Ct, i, k) * at(Ct, i, k) * q;
+      cs[sz(i)] += at(Cs, i, k) * at(Cs, i, k) * p;
+      ct[sz(i)] += at(Ct, i, k) * at(Ct, i, k) * q;
     }
   for (int it = 0; it < outer; ++it) {
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
         double s = 0.0;
         for (int k = 0; k < n; ++k)
-          for (int l = 0; l < n; ++l) s += at(Cs, i, k) * T[std::size_t(k * n + l)] * at(Ct, j, l);
-        L[std::size_t(i * n + j)] = cs[std::size_t(i)] + ct[std::size_t(j)] - 2.0 * s;
+          for (int l = 0; l < n; ++l) s += at(Cs, i, k) * T[sz(k * n + l)] * at(Ct, j, l);
+        L[sz(i * n + j)] = cs[sz(i)] + ct[sz(j)] - 2.0 * s;
       }
-    for (std::size_t k = 0; k < K.size(); ++k) K[k] = std::exp(-L[k] / beta) * T[k];
+    // gwot's Safe numerics: each row of L is shifted by its minimum before the exp. The plan
+    // it converges to is the same, but the shift rescales a row by row and so changes the
+    // relative-change stopping test of a: without it the values differ from gwot's (and from
+    // the shift-free reference code) by up to ~0.2% at these tolerances.
+    for (int i = 0; i < n; ++i) {
+      double mn = L[sz(i * n)];
+      for (int j = 1; j < n; ++j) mn = std::min(mn, L[sz(i * n + j)]);
+      for (int j = 0; j < n; ++j) K[sz(i * n + j)] = std::exp((mn - L[sz(i * n + j)]) / beta) * T[sz(i * n + j)];
+    }
     std::fill(a.begin(), a.end(), p);
     for (int s = 0; s < inner; ++s) {
       for (int j = 0; j < n; ++j) {
         double v = 0.0;
-        for (int i = 0; i < n; ++i) v += K[std::size_t(i * n + j)] * a[std::size_t(i)];
-        b[std::size_t(j)] = q / v;
+        for (int i = 0; i < n; ++i) v += K[sz(i * n + j)] * a[sz(i)];
+        b[sz(j)] = q / v;
       }
       double num = 0.0, den = 0.0;
       for (int i = 0; i < n; ++i) {
         double v = 0.0;
-        for (int j = 0; j < n; ++j) v += K[std::size_t(i * n + j)] * b[std::size_t(j)];
+        for (int j = 0; j < n; ++j) v += K[sz(i * n + j)] * b[sz(j)];
         const double an = p / v;
-        num += std::abs(an - a[std::size_t(i)]);
-        den += std::abs(a[std::size_t(i)]);
-        a[std::size_t(i)] = an;
+        num += std::abs(an - a[sz(i)]);
+        den += std::abs(a[sz(i)]);
+        a[sz(i)] = an;
       }
       if (num / den <= tol_in) break;
     }
     double num = 0.0, den = 0.0;
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
-        const std::size_t k = std::size_t(i * n + j);
-        const double t = a[std::size_t(i)] * K[k] * b[std::size_t(j)];
+        const std::size_t k = sz(i * n + j);
+        const double t = a[sz(i)] * K[k] * b[sz(j)];
         num += std::abs(t - T[k]);
         den += std::abs(T[k]);
         T[k] = t;
@@ -79,7 +92,7 @@ double direct_gw(const Graph& Cs, const Graph& Ct, int n, double beta, int outer
       for (int k = 0; k < n; ++k)
         for (int l = 0; l < n; ++l) {
           const double d = at(Cs, i, k) - at(Ct, j, l);
-          v += d * d * T[std::size_t(i * n + j)] * T[std::size_t(k * n + l)];
+          v += d * d * T[sz(i * n + j)] * T[sz(k * n + l)];
         }
   return v;
 }
@@ -93,15 +106,15 @@ struct Brute {
 };
 
 Graph graph_of(const float* pos, int n) {
-  std::vector<float> g(std::size_t(n * n));
-  euclidean_synergy(std::span<const float>(pos, std::size_t(2 * n)), n, g);
+  std::vector<float> g(sz(n * n));
+  euclidean_synergy(std::span<const float>(pos, sz(2 * n)), n, g);
   return Graph(g.begin(), g.end());
 }
 
-// current: T steps of positions; targets[skill]: B steps each (empty for the current skill).
-Brute brute_force(const std::vector<float>& current, const std::vector<std::vector<float>>& targets, int n,
-                  const UrlConfig& c) {
-  const int T = int(current.size()) / (2 * n);
+// current: T graphs; targets[skill]: B graphs each (empty for the current skill).
+Brute brute_force_graphs(const std::vector<Graph>& current, const std::vector<std::vector<Graph>>& targets, int n,
+                         const UrlConfig& c) {
+  const int T = int(current.size());
   auto gw = [&](const Graph& x, const Graph& y, int outer) {
     const double v = direct_gw(x, y, n, c.gw_beta, outer, c.gw_inner_iterations, c.gw_outer_tol, c.gw_inner_tol);
     return c.gw_value == GwValue::Root ? std::sqrt(std::max(v, 0.0)) : v;
@@ -110,26 +123,27 @@ Brute brute_force(const std::vector<float>& current, const std::vector<std::vect
   double best = std::numeric_limits<double>::infinity(), best_opt = best;
   for (std::size_t k = 0; k < targets.size(); ++k) {
     if (targets[k].empty()) continue;
-    const int B = int(targets[k].size()) / (2 * n);
-    std::vector<std::vector<double>> D(std::size_t(T), std::vector<double>(std::size_t(B))), Dm = D;
+    const int B = int(targets[k].size());
+    std::vector<std::vector<double>> D(sz(T), std::vector<double>(sz(B))), Dm = D;
     for (int t = 0; t < T; ++t)
       for (int b = 0; b < B; ++b) {
-        const Graph x = graph_of(current.data() + 2 * n * t, n), y = graph_of(targets[k].data() + 2 * n * b, n);
-        D[std::size_t(t)][std::size_t(b)] = gw(x, y, c.gw_outer_iterations);
-        Dm[std::size_t(t)][std::size_t(b)] =
-            c.suboptimal_outer_iterations > 0 ? gw(x, y, c.suboptimal_outer_iterations) : D[std::size_t(t)][std::size_t(b)];
+        const Graph& x = current[sz(t)];
+        const Graph& y = targets[k][sz(b)];
+        D[sz(t)][sz(b)] = gw(x, y, c.gw_outer_iterations);
+        Dm[sz(t)][sz(b)] =
+            c.suboptimal_outer_iterations > 0 ? gw(x, y, c.suboptimal_outer_iterations) : D[sz(t)][sz(b)];
       }
     // Every injective map of the T steps into the B graphs: the first T entries of every
     // permutation of the columns.
-    std::vector<int> cols(std::size_t(B));
+    std::vector<int> cols(sz(B));
     std::iota(cols.begin(), cols.end(), 0);
     std::vector<int> rho_opt, rho_m;
     double s_opt = std::numeric_limits<double>::infinity(), s_m = s_opt;
     do {
       double so = 0, sm = 0;
       for (int t = 0; t < T; ++t) {
-        so += D[std::size_t(t)][std::size_t(cols[std::size_t(t)])];
-        sm += Dm[std::size_t(t)][std::size_t(cols[std::size_t(t)])];
+        so += D[sz(t)][sz(cols[sz(t)])];
+        sm += Dm[sz(t)][sz(cols[sz(t)])];
       }
       if (so < s_opt) s_opt = so, rho_opt.assign(cols.begin(), cols.begin() + T);
       if (sm < s_m) s_m = sm, rho_m.assign(cols.begin(), cols.begin() + T);
@@ -137,14 +151,14 @@ Brute brute_force(const std::vector<float>& current, const std::vector<std::vect
     std::vector<int> rho = rho_m;
     if (c.no_match) std::iota(rho.begin(), rho.end(), 0);
     double s = 0;
-    for (int t = 0; t < T; ++t) s += D[std::size_t(t)][std::size_t(rho[std::size_t(t)])];
+    for (int t = 0; t < T; ++t) s += D[sz(t)][sz(rho[sz(t)])];
     best_opt = std::min(best_opt, s_opt);
     if (s < best) {
       best = s;
       out.nearest = int(k);
       out.rho = rho;
-      out.rewards.assign(std::size_t(T), 0.0);
-      for (int t = 0; t < T; ++t) out.rewards[std::size_t(t)] = D[std::size_t(t)][std::size_t(rho[std::size_t(t)])];
+      out.rewards.assign(sz(T), 0.0);
+      for (int t = 0; t < T; ++t) out.rewards[sz(t)] = D[sz(t)][sz(rho[sz(t)])];
     }
   }
   out.d_sp = best;
@@ -156,9 +170,23 @@ Brute brute_force(const std::vector<float>& current, const std::vector<std::vect
   return out;
 }
 
+std::vector<Graph> graphs_of(const std::vector<float>& pos, int n) {
+  std::vector<Graph> g;
+  for (std::size_t t = 0; t < pos.size() / sz(2 * n); ++t) g.push_back(graph_of(pos.data() + t * sz(2 * n), n));
+  return g;
+}
+
+// The same on positions (steps x n x 2).
+Brute brute_force(const std::vector<float>& current, const std::vector<std::vector<float>>& targets, int n,
+                  const UrlConfig& c) {
+  std::vector<std::vector<Graph>> t;
+  for (const auto& x : targets) t.push_back(graphs_of(x, n));
+  return brute_force_graphs(graphs_of(current, n), t, n, c);
+}
+
 std::vector<float> random_positions(std::mt19937_64& rng, int steps, int n, double scale = 1.0) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
-  std::vector<float> p(std::size_t(steps * n * 2));
+  std::vector<float> p(sz(steps * n * 2));
   for (auto& x : p) x = float(scale * U(rng));
   return p;
 }
@@ -173,28 +201,27 @@ UrlConfig tiny_config(int skills, int B) {
 }
 
 void observe_all(UnsupervisedReward& r, int skill, const std::vector<float>& pos, int n) {
-  for (std::size_t t = 0; t < pos.size() / std::size_t(2 * n); ++t)
-    r.observe(skill, std::span<const float>(pos.data() + t * std::size_t(2 * n), std::size_t(2 * n)));
+  for (std::size_t t = 0; t < pos.size() / sz(2 * n); ++t)
+    r.observe(skill, std::span<const float>(pos.data() + t * sz(2 * n), sz(2 * n)));
 }
 
 struct Outcome {
   RewardInfo info;
   std::vector<float> rewards;
+  std::shared_ptr<SpdReward> reward;  // for last_result()
 };
 
 // Skill `z`'s segment against caches in which skill k saw history[k] (its last B steps are
 // the target batch).
 Outcome run(const UrlConfig& c, int n, int z, const std::vector<float>& segment,
-            const std::vector<std::vector<float>>& history, SpdReward** keep = nullptr) {
-  static std::unique_ptr<SpdReward> last;
-  last = std::make_unique<SpdReward>(c, n);
-  for (int k = 0; k < c.skills; ++k) observe_all(*last, k, history[std::size_t(k)], n);
+            const std::vector<std::vector<float>>& history) {
   Outcome o;
+  o.reward = std::make_shared<SpdReward>(c, n);
+  for (int k = 0; k < c.skills; ++k) observe_all(*o.reward, k, history[sz(k)], n);
   const int T = int(segment.size()) / (2 * n);
-  o.rewards.assign(std::size_t(T), -99.0f);
+  o.rewards.assign(sz(T), -99.0f);
   std::mt19937_64 rng(5);
-  o.info = last->segment_rewards(z, SegmentView{T, n, segment.data()}, o.rewards, rng);
-  if (keep) *keep = last.get();
+  o.info = o.reward->segment_rewards(z, SegmentView{T, n, segment.data()}, o.rewards, rng);
   return o;
 }
 
@@ -232,7 +259,7 @@ struct Designed {
     std::vector<float> s1 = random_positions(rng, 2, n);  // older graphs, not in the target batch
     std::normal_distribution<double> noise(0.0, 0.02);
     for (int b = 0; b < B; ++b)
-      for (int d = 0; d < 2 * n; ++d) s1.push_back(segment[std::size_t(2 * n * perm[b] + d)] + float(noise(rng)));
+      for (int d = 0; d < 2 * n; ++d) s1.push_back(segment[sz(2 * n * perm[b] + d)] + float(noise(rng)));
     history = {random_positions(rng, 1, n), s1, random_positions(rng, B, n, 2.5)};
   }
 };
@@ -241,8 +268,8 @@ struct Designed {
 
 TEST_CASE("url: the direct proximal GW agrees with gwot's batched solver (the test's own yardstick)") {
   std::mt19937_64 rng(3);
-  for (int rep = 0; rep < 5; ++rep) {
-    const auto p = random_positions(rng, 2, 4);
+  for (int rep = 0; rep < 40; ++rep) {
+    const auto p = random_positions(rng, 2, 4, 1.0 + 0.05 * rep);
     const Graph x = graph_of(p.data(), 4), y = graph_of(p.data() + 8, 4);
     const double v = direct_gw(x, y, 4, 0.1, 100, 50, 1e-3, 1e-3);
     const gwot::GraphBatch<double> bx{x.data(), 1, 4}, by{y.data(), 1, 4};
@@ -260,44 +287,45 @@ TEST_CASE("url: SPD rewards equal the brute-force matching of the nearest other 
     UrlConfig c = tiny_config(3, B);
     c.beta_r = 0.5 * double(seed);
     std::vector<std::vector<float>> history(3);
-    for (int k = 0; k < 3; ++k) history[std::size_t(k)] = random_positions(rng, k == z ? 1 : B + k, n);
+    for (int k = 0; k < 3; ++k) history[sz(k)] = random_positions(rng, k == z ? 1 : B + k, n);
     const auto segment = random_positions(rng, B, n);
     const auto o = run(c, n, z, segment, history);
     const auto b = brute_force(segment, last_b(history, B, n, z), n, c);
     check_against(o, b, c.beta_r);
     CHECK(o.info.d_sp == doctest::Approx(b.d_sp).epsilon(1e-9));
   }
-  // T < B: an injective matching into a larger batch.
+  // T < B: an injective matching into a larger batch; and a larger square case (6! matchings).
   std::mt19937_64 rng(9);
-  const int n = 3, B = 4;
-  UrlConfig c = tiny_config(3, B);
-  std::vector<std::vector<float>> history = {random_positions(rng, B, n), {}, random_positions(rng, B + 2, n)};
-  const auto segment = random_positions(rng, 2, n);
-  const auto o = run(c, n, 1, segment, history);
-  check_against(o, brute_force(segment, last_b(history, B, n, 1), n, c), 1.0);
+  for (const auto& [n, B, T] : std::vector<std::tuple<int, int, int>>{{3, 4, 2}, {3, 6, 5}, {5, 6, 6}}) {
+    CAPTURE(B);
+    CAPTURE(T);
+    UrlConfig c = tiny_config(3, B);
+    std::vector<std::vector<float>> history = {random_positions(rng, B, n), {}, random_positions(rng, B + 2, n)};
+    const auto segment = random_positions(rng, T, n);
+    const auto o = run(c, n, 1, segment, history);
+    check_against(o, brute_force(segment, last_b(history, B, n, 1), n, c), 1.0);
+  }
 }
 
 TEST_CASE("url: the designed case: k* is the permuted copy and the matching undoes the permutation") {
   const Designed d(21);
   const UrlConfig c = tiny_config(3, d.B);
-  SpdReward* r = nullptr;
-  const auto o = run(c, d.n, 0, d.segment, d.history, &r);
+  const auto o = run(c, d.n, 0, d.segment, d.history);
   const auto b = brute_force(d.segment, last_b(d.history, d.B, d.n, 0), d.n, c);
   check_against(o, b, 1.0);
   CHECK(o.info.nearest_skill == 1);
   CHECK(b.rho == std::vector<int>{1, 2, 0});
-  const auto& res = r->last_result();
+  const auto& res = o.reward->last_result();
   REQUIRE(res.matching.size() == 2);
-  for (int t = 0; t < 3; ++t) CHECK(res.matching[0][t] == b.rho[std::size_t(t)]);
+  for (int t = 0; t < 3; ++t) CHECK(res.matching[0][t] == b.rho[sz(t)]);
   for (const float x : o.rewards) CHECK(x < 0.01f);  // near copies
 }
 
 TEST_CASE("url: each SPD ablation changes what it should and nothing else") {
   const Designed d(21);
   const UrlConfig base = tiny_config(3, d.B);
-  SpdReward* r = nullptr;
-  const auto o0 = run(base, d.n, 0, d.segment, d.history, &r);
-  const auto costs0 = r->last_result().costs;
+  const auto o0 = run(base, d.n, 0, d.segment, d.history);
+  const auto costs0 = o0.reward->last_result().costs;
 
   SUBCASE("beta_r scales the rewards and nothing else") {
     UrlConfig c = base;
@@ -332,11 +360,11 @@ TEST_CASE("url: each SPD ablation changes what it should and nothing else") {
   SUBCASE("suboptimal_outer_iterations: the matching from the capped solver, the costs from the full one") {
     UrlConfig c = base;
     c.suboptimal_outer_iterations = 1;
-    const auto o = run(c, d.n, 0, d.segment, d.history, &r);
+    const auto o = run(c, d.n, 0, d.segment, d.history);
     const auto b = brute_force(d.segment, last_b(d.history, d.B, d.n, 0), d.n, c);
     check_against(o, b, 1.0);
-    REQUIRE(r->last_result().costs.size() == costs0.size());
-    for (std::size_t k = 0; k < costs0.size(); ++k) CHECK((r->last_result().costs[k] - costs0[k]).cwiseAbs().maxCoeff() == 0.0);
+    REQUIRE(o.reward->last_result().costs.size() == costs0.size());
+    for (std::size_t k = 0; k < costs0.size(); ++k) CHECK((o.reward->last_result().costs[k] - costs0[k]).cwiseAbs().maxCoeff() == 0.0);
     // The capped solver really is different (one outer step from the product plan).
     const Graph x = graph_of(d.segment.data(), d.n), y = graph_of(d.history[1].data() + 2 * d.n * 2, d.n);
     CHECK(std::abs(direct_gw(x, y, d.n, 0.1, 1, 50, 1e-3, 1e-3) - direct_gw(x, y, d.n, 0.1, 100, 50, 1e-3, 1e-3)) > 1e-4);
@@ -344,10 +372,10 @@ TEST_CASE("url: each SPD ablation changes what it should and nothing else") {
   SUBCASE("gw_value Root: square roots of the GW values, matched on the roots") {
     UrlConfig c = base;
     c.gw_value = GwValue::Root;
-    const auto o = run(c, d.n, 0, d.segment, d.history, &r);
+    const auto o = run(c, d.n, 0, d.segment, d.history);
     check_against(o, brute_force(d.segment, last_b(d.history, d.B, d.n, 0), d.n, c), 1.0);
     for (std::size_t k = 0; k < costs0.size(); ++k)
-      CHECK((r->last_result().costs[k] - costs0[k].cwiseSqrt()).cwiseAbs().maxCoeff() < 1e-12);
+      CHECK((o.reward->last_result().costs[k] - costs0[k].cwiseSqrt()).cwiseAbs().maxCoeff() < 1e-12);
   }
 }
 
@@ -427,15 +455,15 @@ TEST_CASE("url: SPD checkpoints restore the caches; uniform targets are fixed by
 
   // The brute force over the graphs the uniform draw picked (the same draws replayed).
   std::mt19937_64 replay(42);
-  std::vector<std::vector<float>> picked(3);
+  std::vector<std::vector<Graph>> picked(3);
   for (int k = 0; k < 2; ++k) {
     std::vector<float> rows;
-    SkillCaches pos(1, 2 * n, c.cache_size);  // not needed: replay the draw on the graph cache
-    (void)pos;
     a.caches().target_batch(k, B, TargetSampling::Uniform, replay, rows);
-    REQUIRE(rows.size() == std::size_t(B * n * n));
+    for (int j = 0; j < B; ++j)
+      picked[sz(k)].emplace_back(rows.begin() + j * n * n, rows.begin() + (j + 1) * n * n);
   }
   CHECK(replay == ga);
+  check_against(Outcome{ia, ra, nullptr}, brute_force_graphs(graphs_of(segment, n), picked, n, c), 1.0);
 
   SpdReward wrong(tiny_config(4, B), n);
   std::stringstream s2;
