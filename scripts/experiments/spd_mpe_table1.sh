@@ -6,8 +6,9 @@
 # ablations of SPD on seed 1: beta_r in {0.1, 10} (1 is the main run), sparse return, no
 # matching, sub-optimal matching (25 outer GW iterations). Then evaluation, figures, renders.
 # Two runs at a time, one thread each; every run resumes where it stopped if interrupted.
-#   scripts/experiments/spd_mpe_table1.sh [BUILD_DIR] [OUT_DIR] [T_MAX]
-# Defaults: build/release, runs/spd_mpe, 300000. Results: docs/results/spd_mpe/.
+#   scripts/experiments/spd_mpe_table1.sh [BUILD_DIR] [OUT_DIR] [T_MAX] [RESULTS_DIR] [EVALUATE_OPTIONS]
+# Defaults: build/release, runs/spd_mpe, 300000, docs/results/spd_mpe, none (the reference's
+# evaluation sizes). A smoke test: ... /tmp/x 6000 /tmp/x/results "--episodes 4 --dsp-repeats 2".
 set -eu
 cd "$(dirname "$0")/../.."
 build="${1:-build/release}"
@@ -15,7 +16,8 @@ out="${2:-runs/spd_mpe}"
 tmax="${3:-300000}"
 app="$build/spd_app/spd_app"
 [ -x "$app" ] || { echo "spd_mpe_table1.sh: $app not found; run scripts/build.sh first" >&2; exit 2; }
-res=docs/results/spd_mpe
+res="${4:-docs/results/spd_mpe}"
+eval_opts="${5:-}"
 mkdir -p "$out" "$res"
 
 common="run.t_max=$tmax run.threads=1 run.log_interval=10000 run.test_interval=20000 run.test_nepisode=8 \
@@ -39,7 +41,8 @@ xargs -P 2 -L 1 sh -c 'a=$0 o=$1 n=$2 al=$3 se=$4; shift 4
   exec scripts/experiments/pretrain_one.sh "$a" "$o" "$n" "$al" "$se" '"$common"' "$@"' "$app" "$out" < "$jobs"
 
 # Table 1: DSR and normalised d_sp over the 3 seeds of each method.
-"$app" evaluate "$out"/spd_s? "$out"/diayn_s? "$out"/wurl_s? --out "$res/table1.md" --json "$res/table1.json" --force
+# shellcheck disable=SC2086
+"$app" evaluate "$out"/spd_s? "$out"/diayn_s? "$out"/wurl_s? $eval_opts --out "$res/table1.md" --json "$res/table1.json" --force
 # Fig. 2: d_sp over training for the ablations (SPD seed 1 is beta_r = 1).
 "$app" plot "$out/spd_s1" "$out/abl_beta0.1" "$out/abl_beta10" --y d_sp_mean \
   --title "SPD ablation: reward scale beta_r (1 = spd_s1)" --out "$res/ablation_beta.svg" --force
