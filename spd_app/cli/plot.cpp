@@ -1,5 +1,7 @@
 #include "cli/plot.hpp"
 
+#include "cli/svg_text.hpp"
+
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -55,33 +57,6 @@ double nice_number(double x, bool round) {
   else nice = fraction <= 1 ? 1 : fraction <= 2 ? 2 : fraction <= 5 ? 5 : 10;
   return nice * std::pow(10.0, exponent);
 }
-
-std::string xml_escape(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default:
-        // XML 1.0 allows no control characters but tab, newline and carriage return.
-        if (static_cast<unsigned char>(c) >= 0x20 || c == '\t') out += c;
-    }
-  }
-  return out;
-}
-
-std::string num(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.2f", v);
-  return text;
-}
-
-const char* const kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
-                                "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
-constexpr std::size_t kNumColours = sizeof kColours / sizeof kColours[0];
 
 std::string run_name(const fs::path& run) {
   fs::path p = run.filename() == "metrics.csv" ? run.parent_path() : run;
@@ -207,57 +182,57 @@ std::string render_svg(const std::vector<Series>& series, const PlotStyle& style
   auto py = [&](double y) { return top + ph - (y - yt.lo) / (yt.hi - yt.lo) * ph; };
 
   std::string svg = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(width) + "\" height=\"" + num(height) +
-         "\" viewBox=\"0 0 " + num(width) + " " + num(height) +
+  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + svg_num(width) + "\" height=\"" + svg_num(height) +
+         "\" viewBox=\"0 0 " + svg_num(width) + " " + svg_num(height) +
          "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\" font-size=\"12\">\n";
-  svg += "<rect x=\"0\" y=\"0\" width=\"" + num(width) + "\" height=\"" + num(height) + "\" fill=\"white\"/>\n";
+  svg += "<rect x=\"0\" y=\"0\" width=\"" + svg_num(width) + "\" height=\"" + svg_num(height) + "\" fill=\"white\"/>\n";
   if (!style.title.empty())
-    svg += "<text x=\"" + num(left + pw / 2) + "\" y=\"26\" text-anchor=\"middle\" font-size=\"15\">" +
+    svg += "<text x=\"" + svg_num(left + pw / 2) + "\" y=\"26\" text-anchor=\"middle\" font-size=\"15\">" +
            xml_escape(style.title) + "</text>\n";
   for (const double v : xt.values) {
     const double x = px(v);
-    svg += "<line x1=\"" + num(x) + "\" y1=\"" + num(top) + "\" x2=\"" + num(x) + "\" y2=\"" + num(top + ph) +
+    svg += "<line x1=\"" + svg_num(x) + "\" y1=\"" + svg_num(top) + "\" x2=\"" + svg_num(x) + "\" y2=\"" + svg_num(top + ph) +
            "\" stroke=\"#e5e5e5\"/>\n";
-    svg += "<line x1=\"" + num(x) + "\" y1=\"" + num(top + ph) + "\" x2=\"" + num(x) + "\" y2=\"" + num(top + ph + 5) +
+    svg += "<line x1=\"" + svg_num(x) + "\" y1=\"" + svg_num(top + ph) + "\" x2=\"" + svg_num(x) + "\" y2=\"" + svg_num(top + ph + 5) +
            "\" stroke=\"black\"/>\n";
-    svg += "<text x=\"" + num(x) + "\" y=\"" + num(top + ph + 19) + "\" text-anchor=\"middle\">" +
+    svg += "<text x=\"" + svg_num(x) + "\" y=\"" + svg_num(top + ph + 19) + "\" text-anchor=\"middle\">" +
            xml_escape(format_tick(v, xt.step, std::max(std::abs(xt.lo), std::abs(xt.hi)))) + "</text>\n";
   }
   for (const double v : yt.values) {
     const double y = py(v);
-    svg += "<line x1=\"" + num(left) + "\" y1=\"" + num(y) + "\" x2=\"" + num(left + pw) + "\" y2=\"" + num(y) +
+    svg += "<line x1=\"" + svg_num(left) + "\" y1=\"" + svg_num(y) + "\" x2=\"" + svg_num(left + pw) + "\" y2=\"" + svg_num(y) +
            "\" stroke=\"#e5e5e5\"/>\n";
-    svg += "<line x1=\"" + num(left - 5) + "\" y1=\"" + num(y) + "\" x2=\"" + num(left) + "\" y2=\"" + num(y) +
+    svg += "<line x1=\"" + svg_num(left - 5) + "\" y1=\"" + svg_num(y) + "\" x2=\"" + svg_num(left) + "\" y2=\"" + svg_num(y) +
            "\" stroke=\"black\"/>\n";
-    svg += "<text x=\"" + num(left - 8) + "\" y=\"" + num(y + 4) + "\" text-anchor=\"end\">" +
+    svg += "<text x=\"" + svg_num(left - 8) + "\" y=\"" + svg_num(y + 4) + "\" text-anchor=\"end\">" +
            xml_escape(format_tick(v, yt.step, std::max(std::abs(yt.lo), std::abs(yt.hi)))) + "</text>\n";
   }
-  svg += "<rect x=\"" + num(left) + "\" y=\"" + num(top) + "\" width=\"" + num(pw) + "\" height=\"" + num(ph) +
+  svg += "<rect x=\"" + svg_num(left) + "\" y=\"" + svg_num(top) + "\" width=\"" + svg_num(pw) + "\" height=\"" + svg_num(ph) +
          "\" fill=\"none\" stroke=\"black\"/>\n";
   if (!style.x_label.empty())
-    svg += "<text x=\"" + num(left + pw / 2) + "\" y=\"" + num(height - 14) + "\" text-anchor=\"middle\">" +
+    svg += "<text x=\"" + svg_num(left + pw / 2) + "\" y=\"" + svg_num(height - 14) + "\" text-anchor=\"middle\">" +
            xml_escape(style.x_label) + "</text>\n";
   if (!style.y_label.empty())
-    svg += "<text x=\"18\" y=\"" + num(top + ph / 2) + "\" text-anchor=\"middle\" transform=\"rotate(-90 18 " +
-           num(top + ph / 2) + ")\">" + xml_escape(style.y_label) + "</text>\n";
+    svg += "<text x=\"18\" y=\"" + svg_num(top + ph / 2) + "\" text-anchor=\"middle\" transform=\"rotate(-90 18 " +
+           svg_num(top + ph / 2) + ")\">" + xml_escape(style.y_label) + "</text>\n";
 
   for (std::size_t k = 0; k < series.size(); ++k) {
     const Series& s = series[k];
-    const std::string colour = kColours[k % kNumColours];
+    const std::string colour = series_colour(k);
     // Past ten runs the colours repeat; a dash pattern keeps the curves apart.
-    const std::string dash = k >= kNumColours ? " stroke-dasharray=\"6 3\"" : "";
+    const std::string dash = k >= kSeriesColours ? " stroke-dasharray=\"6 3\"" : "";
     if (!s.x.empty()) {
       std::string d;
-      for (std::size_t i = 0; i < s.x.size(); ++i) d += (i ? " L" : "M") + num(px(s.x[i])) + " " + num(py(s.y[i]));
+      for (std::size_t i = 0; i < s.x.size(); ++i) d += (i ? " L" : "M") + svg_num(px(s.x[i])) + " " + svg_num(py(s.y[i]));
       if (s.x.size() == 1) d += " h0";  // one point: the round cap draws a dot
       svg += "<path d=\"" + d + "\" fill=\"none\" stroke=\"" + colour +
              "\" stroke-width=\"1.8\" stroke-linejoin=\"round\" stroke-linecap=\"round\"" + dash + "/>\n";
     }
     const double ly = top + 10 + 18.0 * static_cast<double>(k);
     const double lx = left + pw + 12;
-    svg += "<line x1=\"" + num(lx) + "\" y1=\"" + num(ly) + "\" x2=\"" + num(lx + 22) + "\" y2=\"" + num(ly) +
+    svg += "<line x1=\"" + svg_num(lx) + "\" y1=\"" + svg_num(ly) + "\" x2=\"" + svg_num(lx + 22) + "\" y2=\"" + svg_num(ly) +
            "\" stroke=\"" + colour + "\" stroke-width=\"2.5\"" + dash + "/>\n";
-    svg += "<text x=\"" + num(lx + 28) + "\" y=\"" + num(ly + 4) + "\">" +
+    svg += "<text x=\"" + svg_num(lx + 28) + "\" y=\"" + svg_num(ly + 4) + "\">" +
            xml_escape(s.x.empty() ? s.name + " (no data)" : s.name) + "</text>\n";
   }
   svg += "</svg>\n";

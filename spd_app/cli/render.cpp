@@ -1,5 +1,7 @@
 #include "cli/render.hpp"
 
+#include "cli/svg_text.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,34 +17,6 @@ namespace {
 
 std::size_t usize(int v) { return static_cast<std::size_t>(v); }
 
-// plot.cpp keeps its SVG text helpers to itself; these are the same rules (two decimals,
-// XML 1.0 escapes) so that both kinds of figure read alike.
-std::string num(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.2f", v);
-  return text;
-}
-
-std::string xml_escape(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default:
-        if (static_cast<unsigned char>(c) >= 0x20 || c == '\t') out += c;
-    }
-  }
-  return out;
-}
-
-// The palette of plot.cpp, so that agent k has the colour run k has in the learning curves.
-const char* const kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
-                                "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
-constexpr std::size_t kNumColours = sizeof kColours / sizeof kColours[0];
 constexpr const char* kLandmarkColour = "#8a8a8a";
 constexpr const char* kFont = "DejaVu Sans, Helvetica, Arial, sans-serif";
 
@@ -81,7 +55,8 @@ int count_predators(const std::vector<EpisodeTrack>& episodes) {
   return n;
 }
 
-std::string agent_colour(int agent) { return kColours[usize(agent) % kNumColours]; }
+// The palette of the learning curves: agent k has the colour run k has there.
+std::string agent_colour(int agent) { return series_colour(usize(agent)); }
 
 // One panel of side `size` at (left, top): frame, light grid with tick labels, landmarks, then
 // each agent's trail, its fading discs and its final disc.
@@ -92,25 +67,25 @@ std::string draw_panel(const std::vector<EpisodeTrack>& episodes, const View& vi
   auto pr = [&](double r) { return r / view.span * size; };
   std::string s;
   if (!title.empty())
-    s += "<text x=\"" + num(left + size / 2) + "\" y=\"" + num(top - 8) + "\" text-anchor=\"middle\" font-size=\"13\">" +
+    s += "<text x=\"" + svg_num(left + size / 2) + "\" y=\"" + svg_num(top - 8) + "\" text-anchor=\"middle\" font-size=\"13\">" +
          xml_escape(title) + "</text>\n";
-  s += "<rect x=\"" + num(left) + "\" y=\"" + num(top) + "\" width=\"" + num(size) + "\" height=\"" + num(size) +
+  s += "<rect x=\"" + svg_num(left) + "\" y=\"" + svg_num(top) + "\" width=\"" + svg_num(size) + "\" height=\"" + svg_num(size) +
        "\" fill=\"#fcfcfc\" stroke=\"none\"/>\n";
   const Ticks xt = nice_ticks(view.x0, view.x0 + view.span, 5), yt = nice_ticks(view.y0, view.y0 + view.span, 5);
   const double magnitude = std::max({std::abs(xt.lo), std::abs(xt.hi), std::abs(yt.lo), std::abs(yt.hi)});
   for (const double v : xt.values) {
     if (v < view.x0 || v > view.x0 + view.span) continue;
-    s += "<line x1=\"" + num(px(v)) + "\" y1=\"" + num(top) + "\" x2=\"" + num(px(v)) + "\" y2=\"" + num(top + size) +
+    s += "<line x1=\"" + svg_num(px(v)) + "\" y1=\"" + svg_num(top) + "\" x2=\"" + svg_num(px(v)) + "\" y2=\"" + svg_num(top + size) +
          "\" stroke=\"#e8e8e8\"/>\n";
-    s += "<text x=\"" + num(px(v)) + "\" y=\"" + num(top + size + 12) +
+    s += "<text x=\"" + svg_num(px(v)) + "\" y=\"" + svg_num(top + size + 12) +
          "\" text-anchor=\"middle\" font-size=\"9\" fill=\"#555\">" + xml_escape(format_tick(v, xt.step, magnitude)) +
          "</text>\n";
   }
   for (const double v : yt.values) {
     if (v < view.y0 || v > view.y0 + view.span) continue;
-    s += "<line x1=\"" + num(left) + "\" y1=\"" + num(py(v)) + "\" x2=\"" + num(left + size) + "\" y2=\"" +
-         num(py(v)) + "\" stroke=\"#e8e8e8\"/>\n";
-    s += "<text x=\"" + num(left - 4) + "\" y=\"" + num(py(v) + 3) +
+    s += "<line x1=\"" + svg_num(left) + "\" y1=\"" + svg_num(py(v)) + "\" x2=\"" + svg_num(left + size) + "\" y2=\"" +
+         svg_num(py(v)) + "\" stroke=\"#e8e8e8\"/>\n";
+    s += "<text x=\"" + svg_num(left - 4) + "\" y=\"" + svg_num(py(v) + 3) +
          "\" text-anchor=\"end\" font-size=\"9\" fill=\"#555\">" + xml_escape(format_tick(v, yt.step, magnitude)) +
          "</text>\n";
   }
@@ -118,8 +93,8 @@ std::string draw_panel(const std::vector<EpisodeTrack>& episodes, const View& vi
   for (const EpisodeTrack& e : episodes)
     for (const EntityTrack& t : e.entities)
       if (t.kind == EntityKind::Landmark && !t.positions.empty())
-        s += "<circle class=\"landmark\" cx=\"" + num(px(t.positions.front().x)) + "\" cy=\"" +
-             num(py(t.positions.front().y)) + "\" r=\"" + num(pr(t.size)) + "\" fill=\"" + kLandmarkColour +
+        s += "<circle class=\"landmark\" cx=\"" + svg_num(px(t.positions.front().x)) + "\" cy=\"" +
+             svg_num(py(t.positions.front().y)) + "\" r=\"" + svg_num(pr(t.size)) + "\" fill=\"" + kLandmarkColour +
              "\" fill-opacity=\"0.35\" stroke=\"" + kLandmarkColour + "\"/>\n";
   for (std::size_t ei = 0; ei < episodes.size(); ++ei)
     for (const EntityTrack& t : episodes[ei].entities) {
@@ -129,9 +104,9 @@ std::string draw_panel(const std::vector<EpisodeTrack>& episodes, const View& vi
       std::string points;
       for (std::size_t i = 0; i < t.positions.size(); ++i) {
         if (i) points += ' ';
-        points += num(px(t.positions[i].x));
+        points += svg_num(px(t.positions[i].x));
         points += ',';
-        points += num(py(t.positions[i].y));
+        points += svg_num(py(t.positions[i].y));
       }
       s += "<polyline class=\"trail\" data-episode=\"" + std::to_string(ei) + "\" data-agent=\"" +
            std::to_string(agent) + "\" points=\"" + points + "\" fill=\"none\" stroke=\"" + colour +
@@ -140,14 +115,14 @@ std::string draw_panel(const std::vector<EpisodeTrack>& episodes, const View& vi
       const std::size_t last = t.positions.size() - 1;
       for (std::size_t i = 0; i < last; ++i) {
         const double alpha = 0.06 + 0.44 * double(i) / double(std::max<std::size_t>(1, last));
-        s += "<circle cx=\"" + num(px(t.positions[i].x)) + "\" cy=\"" + num(py(t.positions[i].y)) + "\" r=\"" +
-             num(pr(t.size)) + "\" fill=\"" + colour + "\" fill-opacity=\"" + num(alpha) + "\"/>\n";
+        s += "<circle cx=\"" + svg_num(px(t.positions[i].x)) + "\" cy=\"" + svg_num(py(t.positions[i].y)) + "\" r=\"" +
+             svg_num(pr(t.size)) + "\" fill=\"" + colour + "\" fill-opacity=\"" + svg_num(alpha) + "\"/>\n";
       }
-      s += "<circle class=\"final\" cx=\"" + num(px(t.positions[last].x)) + "\" cy=\"" +
-           num(py(t.positions[last].y)) + "\" r=\"" + num(pr(t.size)) + "\" fill=\"" + colour +
+      s += "<circle class=\"final\" cx=\"" + svg_num(px(t.positions[last].x)) + "\" cy=\"" +
+           svg_num(py(t.positions[last].y)) + "\" r=\"" + svg_num(pr(t.size)) + "\" fill=\"" + colour +
            "\" stroke=\"black\" stroke-width=\"0.8\"/>\n";
     }
-  s += "<rect x=\"" + num(left) + "\" y=\"" + num(top) + "\" width=\"" + num(size) + "\" height=\"" + num(size) +
+  s += "<rect x=\"" + svg_num(left) + "\" y=\"" + svg_num(top) + "\" width=\"" + svg_num(size) + "\" height=\"" + svg_num(size) +
        "\" fill=\"none\" stroke=\"black\"/>\n";
   return s;
 }
@@ -157,8 +132,8 @@ std::string draw_legend(const std::vector<EpisodeTrack>& episodes, double left, 
   std::string s;
   double x = left;
   auto swatch = [&](const std::string& colour, const std::string& label) {
-    s += "<circle cx=\"" + num(x + 6) + "\" cy=\"" + num(y - 4) + "\" r=\"5\" fill=\"" + colour + "\"/>\n";
-    s += "<text x=\"" + num(x + 15) + "\" y=\"" + num(y) + "\" font-size=\"11\">" + xml_escape(label) + "</text>\n";
+    s += "<circle cx=\"" + svg_num(x + 6) + "\" cy=\"" + svg_num(y - 4) + "\" r=\"5\" fill=\"" + colour + "\"/>\n";
+    s += "<text x=\"" + svg_num(x + 15) + "\" y=\"" + svg_num(y) + "\" font-size=\"11\">" + xml_escape(label) + "</text>\n";
     x += 24 + 6.5 * static_cast<double>(label.size());
   };
   const int predators = count_predators(episodes);
@@ -173,16 +148,16 @@ std::string draw_legend(const std::vector<EpisodeTrack>& episodes, double left, 
       swatch(agent_colour(agent_number(t, predators)), kind + std::to_string(t.index));
     }
   if (landmark) swatch(kLandmarkColour, "landmark");
-  s += "<text x=\"" + num(left) + "\" y=\"" + num(y + 16) +
+  s += "<text x=\"" + svg_num(left) + "\" y=\"" + svg_num(y + 16) +
        "\" font-size=\"11\" fill=\"#555\">a disc per state, fainter = earlier; outlined = the last state</text>\n";
   return s;
 }
 
 std::string svg_open(double width, double height) {
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" +
-         num(width) + "\" height=\"" + num(height) + "\" viewBox=\"0 0 " + num(width) + " " + num(height) +
-         "\" font-family=\"" + kFont + "\" font-size=\"12\">\n<rect x=\"0\" y=\"0\" width=\"" + num(width) +
-         "\" height=\"" + num(height) + "\" fill=\"white\"/>\n";
+         svg_num(width) + "\" height=\"" + svg_num(height) + "\" viewBox=\"0 0 " + svg_num(width) + " " + svg_num(height) +
+         "\" font-family=\"" + kFont + "\" font-size=\"12\">\n<rect x=\"0\" y=\"0\" width=\"" + svg_num(width) +
+         "\" height=\"" + svg_num(height) + "\" fill=\"white\"/>\n";
 }
 
 }  // namespace
@@ -227,7 +202,7 @@ std::string render_skill_svg(const std::vector<EpisodeTrack>& episodes, const st
   const View view = fit_view({&episodes});
   std::string svg = svg_open(width, height);
   if (!title.empty())
-    svg += "<text x=\"" + num(width / 2) + "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">" + xml_escape(title) +
+    svg += "<text x=\"" + svg_num(width / 2) + "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">" + xml_escape(title) +
            "</text>\n";
   svg += "<g class=\"panel\">\n" + draw_panel(episodes, view, left, top, size, "") + "</g>\n";
   svg += draw_legend(episodes, left, top + size + 40);
@@ -250,7 +225,7 @@ std::string render_skill_grid_svg(const std::vector<std::vector<EpisodeTrack>>& 
   const View view = fit_view(all);
   std::string svg = svg_open(width, height);
   if (!title.empty())
-    svg += "<text x=\"" + num(width / 2) + "\" y=\"26\" text-anchor=\"middle\" font-size=\"15\">" + xml_escape(title) +
+    svg += "<text x=\"" + svg_num(width / 2) + "\" y=\"26\" text-anchor=\"middle\" font-size=\"15\">" + xml_escape(title) +
            "</text>\n";
   for (int k = 0; k < n; ++k) {
     const double x = left + (k % cols) * (size + gap_x), y = top + (k / cols) * (size + gap_y);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "temp_dir.hpp"
+#include "xml_check.hpp"
 #include "cli/config.hpp"
 #include "cli/evaluate_command.hpp"
 #include "cli/render.hpp"
@@ -23,41 +24,10 @@ using namespace spd::cli;
 
 using spd::test::slurp;
 using spd::test::TempDir;
+using spd::test::occurrences;
+using spd::test::well_formed;
 
 namespace {
-
-std::size_t occurrences(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
-
-// Tags nest and close in order under one root, and '&' starts one of XML's five entities.
-bool well_formed(const std::string& xml) {
-  std::vector<std::string> open;
-  std::size_t i = xml.rfind("<?xml", 0) == 0 ? xml.find("?>") + 2 : 0, roots = 0;
-  for (; i < xml.size(); ++i) {
-    if (xml[i] == '&') {
-      bool known = false;
-      for (const char* e : {"&amp;", "&lt;", "&gt;", "&quot;", "&apos;"}) known = known || xml.compare(i, std::string(e).size(), e) == 0;
-      if (!known) return false;
-    }
-    if (xml[i] != '<') continue;
-    const std::size_t end = xml.find('>', i);
-    if (end == std::string::npos) return false;
-    const std::string tag = xml.substr(i + 1, end - i - 1);
-    if (tag.find('<') != std::string::npos) return false;
-    if (tag.front() == '/') {
-      if (open.empty() || open.back() != tag.substr(1)) return false;
-      open.pop_back();
-    } else {
-      if (open.empty()) ++roots;
-      if (tag.back() != '/') open.push_back(tag.substr(0, tag.find(' ')));
-    }
-    i = end;
-  }
-  return open.empty() && roots == 1;
-}
 
 // Every number pair of every polyline's points="x,y ...".
 std::vector<std::pair<double, double>> polyline_points(const std::string& svg) {
