@@ -1,6 +1,7 @@
 // SPD's hot path: the pseudo-rewards of one episode. One skill's T = 50 synergy graphs against
 // B = 50 graphs of each of the K other skills (MPE: K = 9, football: K = 19), 4 nodes each;
-// also the raw batched solver and the machine's measured peak for the FLOP/s ratio.
+// also the batched solver alone on the same problems and the machine's measured peak for the
+// FLOP/s ratio.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -8,6 +9,7 @@
 
 #include <omp.h>
 
+#include "gwot/batched.hpp"
 #include "gwot/graph_set.hpp"
 
 namespace {
@@ -58,6 +60,29 @@ void BM_EpisodeRewards(benchmark::State& state) {
   state.counters["FLOP_per_s"] = benchmark::Counter(flops, benchmark::Counter::kIsRate);
 }
 
+// The batched solver alone on the same problems (all pairs of the T current graphs and the
+// K * B others, per-problem mode): the episode's cost without the K assignments.
+template <class S>
+void BM_BatchedAllPairs(benchmark::State& state) {
+  const int K = int(state.range(0)), T = 50, B = 50;
+  const auto cur_d = graphs(T, 1);
+  const std::vector<S> cur(cur_d.begin(), cur_d.end());
+  std::vector<S> all;
+  for (int k = 0; k < K; ++k) {
+    const auto g = graphs(B, unsigned(100 + k));
+    all.insert(all.end(), g.begin(), g.end());
+  }
+  double flops = 0, problems = 0;
+  for (auto _ : state) {
+    const auto r = gwot::batched_gw_all_pairs(gwot::GraphBatch<S>{cur.data(), T, 4}, gwot::GraphBatch<S>{all.data(), K * B, 4});
+    flops += r.flops;
+    problems += double(r.values.size());
+    benchmark::DoNotOptimize(r.values.data());
+  }
+  state.counters["problems_per_s"] = benchmark::Counter(problems, benchmark::Counter::kIsRate);
+  state.counters["FLOP_per_s"] = benchmark::Counter(flops, benchmark::Counter::kIsRate);
+}
+
 // Peak double / float FMA throughput of this machine on all OpenMP threads: independent
 // accumulator chains of fixed-size Eigen arrays (one SIMD register each).
 template <class S>
@@ -89,5 +114,7 @@ void BM_PeakFMA(benchmark::State& state) {
 
 BENCHMARK(BM_EpisodeRewards<double>)->ArgNames({"K", "reference"})->Args({9, 0})->Args({9, 1})->Args({19, 0})->Args({19, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EpisodeRewards<float>)->ArgNames({"K", "reference"})->Args({9, 0})->Args({9, 1})->Args({19, 0})->Args({19, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BatchedAllPairs<double>)->ArgNames({"K"})->Arg(9)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BatchedAllPairs<float>)->ArgNames({"K"})->Arg(9)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PeakFMA<double>)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PeakFMA<float>)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -4,9 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
+#include <omp.h>
 
 #include "gwot/batched.hpp"
 #include "gwot/error.hpp"
@@ -16,6 +22,15 @@
 using gwot::BatchedGWOptions;
 using gwot::GraphBatch;
 using gwot::Index;
+
+// Test hooks of libgwot/src/batched.cpp (not part of the public API): the lane-wise exp of the
+// batched kernel and the per-problem loop's division-free relative-change tests.
+namespace gwot::detail {
+void batched_lane_exp(const double* x, double* y, Index count);
+void batched_lane_exp(const float* x, float* y, Index count);
+int batched_tolerance_test(double num, double den, double tol);
+int batched_tolerance_test(float num, float den, float tol);
+}  // namespace gwot::detail
 
 namespace {
 
@@ -318,3 +333,102 @@ TEST_CASE("batched and graph-set input validation") {
   CHECK(message_of([&] { gwot::graph_set_discrepancy(G, small); }).find("fewer than the 3") != std::string::npos);
   CHECK(message_of([&] { gwot::graph_set_discrepancy(G, {}); }).find("'others' is empty") != std::string::npos);
 }
+
+TEST_CASE("batched kernel exp: within 2 ulp of std::exp, IEEE special values") {
+  auto check = [](auto zero, double lo, double hi, double step, double ulps) {
+    using S = decltype(zero);
+    std::vector<S> x;
+    for (double v = lo; v <= hi; v += step) x.push_back(S(v));
+    x.push_back(S(0));
+    std::vector<S> y(x.size());
+    gwot::detail::batched_lane_exp(x.data(), y.data(), Index(x.size()));
+    double worst = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const S e = std::exp(x[k]);
+      if (e >= std::numeric_limits<S>::min() && e <= std::numeric_limits<S>::max())
+        worst = std::max(worst, std::abs(double(y[k]) - double(e)) / double(e));
+      else  // subnormal, 0 or inf: as std::exp up to one subnormal step
+        CHECK((y[k] == e || std::abs(double(y[k]) - double(e)) <= double(std::numeric_limits<S>::denorm_min())));
+    }
+    MESSAGE("worst relative error " << worst << " (" << worst / double(std::numeric_limits<S>::epsilon()) << " ulp)");
+    CHECK(worst <= ulps * double(std::numeric_limits<S>::epsilon()));
+    const S inf = std::numeric_limits<S>::infinity();
+    std::vector<S> sp{S(0), -S(0), inf, -inf, std::numeric_limits<S>::quiet_NaN(), std::numeric_limits<S>::max(),
+                      std::numeric_limits<S>::lowest(), S(1), S(-1)};
+    std::vector<S> ys(sp.size());
+    gwot::detail::batched_lane_exp(sp.data(), ys.data(), Index(sp.size()));
+    CHECK(ys[0] == S(1));
+    CHECK(ys[1] == S(1));
+    CHECK(ys[2] == inf);
+    CHECK(ys[3] == S(0));
+    CHECK(std::isnan(ys[4]));
+    CHECK(ys[5] == inf);
+    CHECK(ys[6] == S(0));
+    CHECK(ys[7] == doctest::Approx(std::exp(S(1))).epsilon(2 * double(std::numeric_limits<S>::epsilon())));
+    CHECK(ys[8] == doctest::Approx(std::exp(S(-1))).epsilon(2 * double(std::numeric_limits<S>::epsilon())));
+  };
+  check(double(0), -760.0, 720.0, 0.0137, 2.0);  // through the subnormal and overflow ranges
+  check(float(0), -110.0, 95.0, 0.00137, 2.0);
+}
+
+TEST_CASE("per-problem relative-change tests: num <= tol (den + 1e-10) decides like the ratio") {
+  auto check = [](auto zero) {
+    using S = decltype(zero);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> E(-12.0, 2.0);
+    int disagree = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const S num = S(std::pow(10.0, E(rng))), den = S(std::pow(10.0, E(rng) + 4.0));
+      for (S tol : {S(0), S(1e-3), S(1e-8)}) {
+        const bool above = num / (den + S(1e-10)) > tol;
+        const int r = gwot::detail::batched_tolerance_test(num, den, tol);
+        if (bool(r & 1) != above || bool(r & 2) == above) ++disagree;
+      }
+    }
+    CHECK(disagree == 0);  // only a ratio within an ulp of tol could differ
+    const S inf = std::numeric_limits<S>::infinity(), nan = std::numeric_limits<S>::quiet_NaN();
+    const S tol = S(1e-3);
+    // NaN: neither above (the inner loop stops) nor within (the outer loop has not converged)
+    CHECK(gwot::detail::batched_tolerance_test(nan, S(1), tol) == 0);
+    CHECK(gwot::detail::batched_tolerance_test(S(1), nan, tol) == 0);
+    CHECK(gwot::detail::batched_tolerance_test(inf, S(1), tol) == 1);
+    CHECK(gwot::detail::batched_tolerance_test(S(1), inf, tol) == 2);  // 1 / inf = 0
+    CHECK(gwot::detail::batched_tolerance_test(inf, inf, tol) == 0);   // the ratio is NaN
+    CHECK(gwot::detail::batched_tolerance_test(S(1), inf, S(0)) == 2); // 1 / inf = 0 <= 0
+    CHECK(gwot::detail::batched_tolerance_test(S(0), S(0), S(0)) == 2);
+    CHECK(gwot::detail::batched_tolerance_test(S(1e-20), S(0), S(0)) == 1);
+    // at the guard: num / 1e-10 against tol
+    CHECK(gwot::detail::batched_tolerance_test(S(2e-13), S(0), tol) == 1);
+    CHECK(gwot::detail::batched_tolerance_test(S(5e-14), S(0), tol) == 2);
+  };
+  check(double(0));
+  check(float(0));
+}
+
+#if defined(__SSE2__)
+TEST_CASE("per-problem mode flushes subnormals on its own threads only and restores their mode") {
+  const Index n = 4, count = 24;
+  const auto g = random_graphs(count, n, 12);
+  const std::vector<float> gf(g.begin(), g.end());
+  BatchedGWOptions o;
+  o.num_threads = 2;
+  o.parallel_min_problems = 0;
+  const unsigned before = _mm_getcsr();
+  std::vector<unsigned> worker_before(2, 0), worker_after(2, 0);
+#pragma omp parallel num_threads(2)
+  worker_before[std::size_t(omp_get_thread_num())] = _mm_getcsr();
+  const auto r = gwot::batched_gw_all_pairs(GraphBatch<float>{gf.data(), count, n}, GraphBatch<float>{gf.data(), count, n}, o);
+  const auto rd = gwot::batched_gw_all_pairs(GraphBatch<double>{g.data(), count, n}, GraphBatch<double>{g.data(), count, n}, o);
+#pragma omp parallel num_threads(2)
+  worker_after[std::size_t(omp_get_thread_num())] = _mm_getcsr();
+  CHECK(_mm_getcsr() == before);
+  CHECK(worker_after == worker_before);
+  volatile double tiny = 1e-310;  // the caller still computes with subnormals
+  CHECK(tiny * 0.5 > 0.0);
+  // The float plans pass through the subnormal range (entries off the support decay by
+  // exp(-dL / beta) per outer step); flushing them leaves the values those of double to float
+  // accuracy (values of order 1, computed as differences of terms of order 1).
+  CHECK(r.converged == rd.converged);
+  for (Index k = 0; k < r.values.size(); ++k) CHECK(std::abs(double(r.values[k]) - rd.values[k]) <= 1e-5);
+}
+#endif
