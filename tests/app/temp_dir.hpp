@@ -1,7 +1,10 @@
 #pragma once
 // A scratch directory under the system's temp directory, removed with everything in it when the
 // test ends, and a whole-file reader.
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cstdlib>
 
 #include <filesystem>
 #include <fstream>
@@ -37,6 +40,17 @@ inline std::string slurp(const std::filesystem::path& p) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+// Runs the built spd_app (SPD_APP_EXE) with args through the shell; returns its exit status and,
+// when err is given, what it wrote to stderr.
+inline int run_exe(const std::string& args, std::string* err = nullptr) {
+  TempDir tmp;
+  const std::filesystem::path err_file = tmp.path / "stderr.txt";
+  const std::string command = std::string(SPD_APP_EXE) + " " + args + " >/dev/null 2>" + err_file.string();
+  const int status = std::system(command.c_str());
+  if (err) *err = slurp(err_file);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 }  // namespace spd::test

@@ -24,6 +24,7 @@ using namespace spd::cli;
 
 using spd::test::slurp;
 using spd::test::TempDir;
+using spd::test::run_exe;
 
 namespace {
 
@@ -71,20 +72,6 @@ std::string other_value(const ConfigKey& k, const AppConfig& c) {
       return std::get<std::string>(v);  // a single-word choice (env.name) has no other value
   }
   return {};
-}
-
-int run_exe(const std::string& args, std::string* err = nullptr) {
-  TempDir tmp;
-  const fs::path err_file = tmp.path / "stderr.txt";
-  const std::string command = std::string(SPD_APP_EXE) + " " + args + " >/dev/null 2>" + err_file.string();
-  const int status = std::system(command.c_str());
-  if (err) {
-    std::ifstream in(err_file);
-    std::ostringstream text;
-    text << in.rdbuf();
-    *err = text.str();
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 }  // namespace

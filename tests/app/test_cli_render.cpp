@@ -24,6 +24,7 @@ using namespace spd::cli;
 
 using spd::test::slurp;
 using spd::test::TempDir;
+using spd::test::run_exe;
 using spd::test::occurrences;
 using spd::test::well_formed;
 
@@ -70,15 +71,6 @@ EpisodeTrack synthetic_episode(int steps, double cx, double cy, std::uint64_t se
     e.entities.push_back(std::move(t));
   }
   return e;
-}
-
-int run_exe(const std::string& args, std::string* err = nullptr) {
-  TempDir tmp;
-  const fs::path err_file = tmp.path / "stderr.txt";
-  const std::string command = std::string(SPD_APP_EXE) + " " + args + " >/dev/null 2>" + err_file.string();
-  const int status = std::system(command.c_str());
-  if (err) *err = slurp(err_file);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 // config.toml and models/ of randomly initialised agents (the pretraining contract's format).

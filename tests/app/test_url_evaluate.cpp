@@ -28,6 +28,7 @@ using namespace spd::url;
 
 using spd::test::slurp;
 using spd::test::TempDir;
+using spd::test::run_exe;
 
 namespace {
 
@@ -127,15 +128,6 @@ spd::cli::AppConfig write_random_run(const fs::path& dir, int skills, const std:
     spd::nn::save_parameters(out, agent.parameters());
   }
   return config;
-}
-
-int run_exe(const std::string& args, std::string* err = nullptr) {
-  TempDir tmp;
-  const fs::path err_file = tmp.path / "stderr.txt";
-  const std::string command = std::string(SPD_APP_EXE) + " " + args + " >/dev/null 2>" + err_file.string();
-  const int status = std::system(command.c_str());
-  if (err) *err = slurp(err_file);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 }  // namespace
