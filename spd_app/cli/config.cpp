@@ -57,6 +57,7 @@ std::string AppConfig::validate() const {
   if (std::string m = mpe.validate(); !m.empty()) return with_section("mpe", m);
   if (std::string m = qmix.validate(); !m.empty()) return with_section("qmix", m);
   if (std::string m = url.validate(); !m.empty()) return with_section("url", m);
+  if (std::string m = finetune.validate(); !m.empty()) return with_section("finetune", m);
   return {};
 }
 

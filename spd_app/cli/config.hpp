@@ -18,6 +18,7 @@
 #include "cli/errors.hpp"
 #include "envs/mpe_config.hpp"
 #include "marl/qmix_config.hpp"
+#include "url/finetune_config.hpp"
 #include "url/url_config.hpp"
 
 namespace spd::cli {
@@ -47,6 +48,7 @@ struct AppConfig {
   envs::MpeTagConfig mpe = envs::spd_tag_downstream_preset();
   marl::QmixConfig qmix;
   url::UrlConfig url;  // unsupervised pretraining (the pretrain and evaluate commands)
+  url::FinetuneConfig finetune;  // downstream fine-tuning from pretrained skills (finetune)
   std::string validate() const;  // empty when valid, else a message naming the key
 };
 
@@ -88,7 +90,7 @@ struct ConfigKey {
   std::function<void(AppConfig&, const RawValue&)> set;
 };
 
-// Every key, in section order (run, env, mpe, qmix, url), each field of the structs exactly once.
+// Every key, in section order (run, env, mpe, qmix, url, finetune), each field of the structs exactly once.
 const std::vector<ConfigKey>& config_keys();
 const ConfigKey* find_key(std::string_view name);  // nullptr when unknown
 // "unknown key 'qmix.lrr'; did you mean 'qmix.lr'? valid keys: ..."

@@ -258,6 +258,8 @@ std::vector<ConfigKey> build_registry() {
   constexpr auto mpe = &AppConfig::mpe;
   constexpr auto qmix = &AppConfig::qmix;
   constexpr auto url = &AppConfig::url;
+  constexpr auto finetune = &AppConfig::finetune;
+  using url::FinetuneConfig;
   std::vector<ConfigKey> k;
   k.push_back(field_key("run.name", run, &RunConfig::name,
                         "run directory name under runs/ (empty: <env>-qmix-<date>-<time>)"));
@@ -368,6 +370,25 @@ std::vector<ConfigKey> build_registry() {
                         "DIAYN: samples per discriminator update (one per episode)"));
   k.push_back(field_key("url.wurl_projections", url, &UrlConfig::wurl_projections,
                         "WURL: random projections of the sliced transport estimate"));
+
+  k.push_back(field_key("finetune.from", finetune, &FinetuneConfig::from,
+                        "pretraining run directory whose skills start the teams (empty: QMIX from scratch)"));
+  k.push_back(field_key("finetune.skill", finetune, &FinetuneConfig::skill,
+                        "-1: select the best of all skills; K: fine-tune skill K only"));
+  k.push_back(field_key("finetune.judge_t", finetune, &FinetuneConfig::judge_t,
+                        "environment steps of the selection phase (reference: 100k MPE, 1M football)"));
+  k.push_back(field_key("finetune.reward_alpha", finetune, &FinetuneConfig::reward_alpha,
+                        "selection score: alpha * score + (1 - alpha) * mean greedy test return"));
+  k.push_back(field_key("finetune.select_epsilon_start", finetune, &FinetuneConfig::select_epsilon_start,
+                        "exploration epsilon at the start of the selection phase"));
+  k.push_back(field_key("finetune.select_epsilon_finish", finetune, &FinetuneConfig::select_epsilon_finish,
+                        "exploration epsilon at the end of its annealing in the selection phase"));
+  k.push_back(field_key("finetune.select_epsilon_anneal_time", finetune, &FinetuneConfig::select_epsilon_anneal_time,
+                        "environment steps of epsilon annealing in the selection phase"));
+  k.push_back(field_key("finetune.load_mixer", finetune, &FinetuneConfig::load_mixer,
+                        "start from the pretrained mixer too (default: true for football, false for MPE)"));
+  k.push_back(field_key("finetune.load_optim", finetune, &FinetuneConfig::load_optim,
+                        "start from the pretrained Adam state too (default: true for football, false for MPE)"));
   return k;
 }
 

@@ -17,6 +17,7 @@
 #include "cli/config.hpp"
 #include "cli/errors.hpp"
 #include "cli/evaluate_command.hpp"
+#include "cli/finetune_command.hpp"
 #include "cli/plot.hpp"
 #include "cli/pretrain_command.hpp"
 #include "cli/render.hpp"
@@ -40,6 +41,13 @@ struct TrainArgs {
 struct PretrainArgs {
   std::string env, algo, config_file, run_dir;
   int skills = 0;  // 0: not given
+  bool resume = false;
+  std::vector<std::string> overrides;
+};
+
+struct FinetuneArgs {
+  std::string env, from, config_file, run_dir;
+  int skill = -1, map_style = -1;  // -1: not given
   bool resume = false;
   std::vector<std::string> overrides;
 };
@@ -142,6 +150,54 @@ int pretrain_command(const PretrainArgs& args) {
     throw UsageError("--resume: the run in '" + args.run_dir + "' has --skills " + std::to_string(config.url.skills) +
                      ", not " + std::to_string(args.skills));
   return run_pretrain(config, args.run_dir, true);
+}
+
+// Defaults <- what the pretraining run fixes (network shapes; football: load the mixer and Adam
+// state too, as the reference) <- --config <- --env, --from, --skill, --map-style <- overrides.
+AppConfig build_finetune_config(const FinetuneArgs& args) {
+  std::vector<Assignment> user;
+  if (!args.config_file.empty()) user = read_config_file(args.config_file);
+  if (!args.env.empty()) user.push_back(Assignment{"env.name", RawValue::of_text(args.env), "--env"});
+  if (!args.from.empty()) user.push_back(Assignment{"finetune.from", RawValue::of_string(args.from), "--from"});
+  if (args.skill >= 0) user.push_back(Assignment{"finetune.skill", RawValue::of_integer(args.skill), "--skill"});
+  if (args.map_style >= 0) {
+    if (!find_key("football.map_style")) throw UsageError("--map-style: this build has no football environment");
+    user.push_back(Assignment{"football.map_style", RawValue::of_integer(args.map_style), "--map-style"});
+  }
+  for (const std::string& o : args.overrides) user.push_back(parse_override(o));
+  const AppConfig first = resolve_config(user);
+  std::vector<Assignment> all;
+  if (!first.finetune.from.empty()) {
+    const fs::path pre_toml = fs::path(first.finetune.from) / "config.toml";
+    std::error_code ec;
+    if (fs::is_regular_file(pre_toml, ec)) {
+      const AppConfig pre = load_config(pre_toml, {});
+      for (const char* key : {"qmix.rnn_hidden_dim", "qmix.mixing_embed_dim", "qmix.hypernet_embed",
+                              "qmix.obs_last_action", "qmix.obs_agent_id"})
+        all.push_back(Assignment{key, RawValue::of_text(format_value(find_key(key)->get(pre))), "the pretraining run"});
+      const bool football = first.env.name == "football";
+      for (const char* key : {"finetune.load_mixer", "finetune.load_optim"})
+        all.push_back(Assignment{key, RawValue::of_bool(football), "finetune"});
+    }
+  }
+  for (Assignment& a : user) all.push_back(std::move(a));
+  AppConfig config = resolve_config(all);
+  require_valid(config);
+  return config;
+}
+
+int finetune_command(const FinetuneArgs& args) {
+  if (!args.resume) {
+    const AppConfig config = build_finetune_config(args);
+    check_pretrained_run(config);  // fail before any work
+    const std::string kind = config.finetune.from.empty() ? "qmix" : "finetune";
+    const fs::path dir = args.run_dir.empty() ? default_run_dir(config, kind) : fs::path(args.run_dir);
+    check_new_run_dir(dir);
+    return run_finetune(config, dir, false);
+  }
+  if (!args.from.empty() || args.skill >= 0 || args.map_style >= 0)
+    throw UsageError("--resume takes --from, --skill and --map-style from the run's config.toml; drop them");
+  return run_finetune(resume_config(args.run_dir, args.config_file, args.env, args.overrides), args.run_dir, true);
 }
 
 std::optional<std::uint64_t> parse_seed(const std::string& text) {
@@ -261,6 +317,28 @@ int run(int argc, char** argv) {
       "Precedence: struct defaults <- env.preset (default here: spd) <- --config <- --env, --algo,\n"
       "--skills <- overrides; env.preset is applied before every explicit mpe.* key.");
 
+  FinetuneArgs finetune_args;
+  CLI::App* finetune = app.add_subcommand(
+      "finetune", "Fine-tune pretrained skills on a downstream task (or QMIX from scratch without --from)");
+  finetune->add_option("--env", finetune_args.env, "environment (default: env.name of the configuration)");
+  finetune->add_option("--from", finetune_args.from,
+                       "pretraining run directory (finetune.from); absent: QMIX from scratch");
+  finetune->add_option("--skill", finetune_args.skill, "fine-tune this skill only, no selection (finetune.skill)")
+      ->check(CLI::NonNegativeNumber);
+  finetune->add_option("--map-style", finetune_args.map_style, "football map style 0-7 (football.map_style)")
+      ->check(CLI::NonNegativeNumber);
+  finetune->add_option("--config", finetune_args.config_file, "configuration file (.toml or .json)");
+  finetune->add_option("--run-dir", finetune_args.run_dir,
+                       "run directory (default: runs/<run.name>, or runs/<env>-finetune|qmix-<date>-<time>)");
+  finetune->add_flag("--resume", finetune_args.resume,
+                     "continue the run in --run-dir from its last checkpoint (overrides: run.t_max only)");
+  finetune->add_option("overrides", finetune_args.overrides, kOverridesHelp);
+  finetune->footer(
+      "Precedence: struct defaults <- the pretraining run's network shapes (and, for football,\n"
+      "finetune.load_mixer/load_optim = true) <- --config <- --env, --from, --skill, --map-style <-\n"
+      "overrides. Selection: every skill trains on the task for finetune.judge_t steps, the best by\n"
+      "an EMA of greedy test returns continues. Documentation: docs/spd_app.md");
+
   EvaluateArgs evaluate_args;
   CLI::App* evaluate = app.add_subcommand("evaluate", "Score pretraining runs' skills: DSR and d_sp (Table 1)");
   evaluate->add_option("runs", evaluate_args.runs, "pretraining run directories; LABEL:DIR groups by a label too")
@@ -339,6 +417,7 @@ int run(int argc, char** argv) {
 
   if (*train) return train_command(train_args);
   if (*pretrain) return pretrain_command(pretrain_args);
+  if (*finetune) return finetune_command(finetune_args);
   if (*evaluate) return evaluate_command(evaluate_args);
   if (*render) return render_command(render_args);
   if (*replay) return replay_command(replay_args);

@@ -8,12 +8,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/env_factory.hpp"
 #include "cli/errors.hpp"
 #include "cli/progress.hpp"
 #include "cli/run_dir.hpp"
 #include "cli/run_loop.hpp"
 #include "cli/text_format.hpp"
-#include "envs/mpe_tag.hpp"
 #include "nn/optim.hpp"
 #include "url/pretrainer.hpp"
 
@@ -89,15 +89,13 @@ double ratio(double sum, long long n) { return n > 0 ? sum / double(n) : kNaN; }
 
 int run_pretrain(const AppConfig& config, const std::filesystem::path& run_dir, bool resume) {
   require_valid(config);
-  if (config.env.name != "mpe_tag")
-    throw UsageError("pretrain: unknown environment '" + config.env.name + "' (available: mpe_tag)");
   if (config.run.threads > 0) {
     omp_set_num_threads(config.run.threads);
     Eigen::setNbThreads(config.run.threads);
   }
   RunDirectory dir = resume ? RunDirectory::open(run_dir, config) : RunDirectory::create(run_dir, config);
   const int Z = config.url.skills;
-  url::Pretrainer pre(envs::make_mpe_tag(config.mpe, config.run.seed), config.qmix, config.url, config.run.seed);
+  url::Pretrainer pre(make_env(config, config.run.seed), config.qmix, config.url, config.run.seed);
   PretrainLoop st;
   st.window.assign(std::size_t(Z), SkillWindow{});
 
@@ -136,6 +134,9 @@ int run_pretrain(const AppConfig& config, const std::filesystem::path& run_dir, 
       std::ostringstream out;
       nn::save_parameters(out, pre.agent(z).parameters());
       write_file_atomic(dir.path() / "models" / ("skill_" + std::to_string(z) + ".params"), out.str());
+      std::ostringstream whole;  // agent, mixer, targets and optimiser: what finetune starts from
+      pre.learner(z).save(whole);
+      write_file_atomic(dir.path() / "models" / ("skill_" + std::to_string(z) + ".learner"), whole.str());
     }
   };
   auto save_checkpoint = [&](double elapsed) {

@@ -11,11 +11,11 @@
 #include <numeric>
 #include <sstream>
 
+#include "cli/env_factory.hpp"
 #include "cli/errors.hpp"
 #include "cli/progress.hpp"
 #include "cli/run_dir.hpp"
 #include "cli/run_loop.hpp"
-#include "envs/mpe_tag.hpp"
 #include "marl/trainer.hpp"
 
 namespace spd::cli {
@@ -92,8 +92,6 @@ double mean_of(double sum, long long n) { return n > 0 ? sum / double(n) : std::
 
 int run_train(const AppConfig& config, const std::filesystem::path& run_dir, bool resume) {
   require_valid(config);
-  if (config.env.name != "mpe_tag")
-    throw UsageError("train: unknown environment '" + config.env.name + "' (available: mpe_tag)");
   if (config.run.threads > 0) {
     omp_set_num_threads(config.run.threads);
     Eigen::setNbThreads(config.run.threads);
@@ -102,7 +100,7 @@ int run_train(const AppConfig& config, const std::filesystem::path& run_dir, boo
   RunDirectory dir = resume ? RunDirectory::open(run_dir, config) : RunDirectory::create(run_dir, config);
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const std::uint64_t seed = config.run.seed;
-  marl::QmixTrainer trainer(envs::make_mpe_tag(config.mpe, seed), envs::make_mpe_tag(config.mpe, seed + 7919),
+  marl::QmixTrainer trainer(make_env(config, seed), make_env(config, seed + 7919),
                             config.qmix, seed);
   LoopState st;
 

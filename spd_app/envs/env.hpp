@@ -14,12 +14,14 @@ struct EnvSpec {
   int obs_dim = 0;        // floats per agent observation
   int state_dim = 0;      // floats of the global state (the QMIX mixer's input)
   int episode_limit = 0;  // steps after which an episode ends
+  bool reports_wins = false;  // StepResult::won means something (football: a goal); MPE has no win
 };
 
 struct StepResult {
   float reward = 0.0f;      // the team reward of this step
   bool terminated = false;  // the episode is over (for any reason)
   bool time_limit = false;  // ... and the reason is the episode limit (a truncation)
+  bool won = false;         // ... and it is the task's success (football: our goal)
 };
 
 class MultiAgentEnv {

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <istream>
 #include <ostream>
+#include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -61,6 +63,18 @@ inline void write_tag(std::ostream& out, const std::string& tag) { write_string(
 inline void expect_tag(std::istream& in, const std::string& tag) {
   const std::string got = read_string(in, tag.c_str());
   if (got != tag) throw std::runtime_error("checkpoint: expected section '" + tag + "', found '" + got + "'");
+}
+
+// A generator's state as text (the standard's stream format) and back; a corrupt text throws.
+inline std::string rng_text(const std::mt19937_64& g) {
+  std::ostringstream s;
+  s << g;
+  return s.str();
+}
+inline void set_rng(std::mt19937_64& g, const std::string& text) {
+  std::istringstream s(text);
+  s >> g;
+  if (!s) throw std::runtime_error("checkpoint: corrupt random generator state");
 }
 
 }  // namespace spd::marl::bin

@@ -23,6 +23,7 @@ Episode::Episode(const envs::EnvSpec& s) : spec(s) {
 void Episode::clear() {
   length = 0;
   episode_return = 0.0f;
+  won = false;
   std::fill(obs.begin(), obs.end(), 0.0f);
   std::fill(state.begin(), state.end(), 0.0f);
   std::fill(avail.begin(), avail.end(), std::uint8_t{0});

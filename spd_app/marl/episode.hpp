@@ -25,6 +25,7 @@ struct Episode {
   std::vector<float> reward;       // limit
   std::vector<std::uint8_t> terminated;  // limit: the stored terminal flag (learning target)
   float episode_return = 0.0f;     // sum of the environment's rewards (for logging)
+  bool won = false;                // the last step reported the task's success (not stored)
 
   explicit Episode(const envs::EnvSpec& s = {});
   void clear();                    // length 0, data zeroed (padding must read as zeros)

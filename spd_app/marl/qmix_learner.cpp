@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "marl/binary_io.hpp"
@@ -159,6 +160,31 @@ void QmixLearner::load(std::istream& in) {
   nn::load_parameters(in, target_agent_.parameters());
   nn::load_parameters(in, target_mixer_.parameters());
   optimizer_->load_state(in);
+}
+
+void QmixLearner::start_from(std::istream& saved, bool mixer, bool optimizer) {
+  QmixLearner source(spec_, cfg_, 0);
+  source.load(saved);
+  nn::copy_parameters(source.agent_.parameters(), agent_.parameters());
+  nn::copy_parameters(source.agent_.parameters(), target_agent_.parameters());
+  if (mixer) {
+    nn::copy_parameters(source.mixer_.parameters(), mixer_.parameters());
+    nn::copy_parameters(source.mixer_.parameters(), target_mixer_.parameters());
+  }
+  if (optimizer) {
+    std::stringstream state;
+    source.optimizer_->save_state(state);
+    optimizer_->load_state(state);
+  }
+  last_target_update_episode_ = 0;
+  updates_ = 0;
+}
+
+void QmixLearner::start_from_agent(std::istream& agent_params) {
+  nn::load_parameters(agent_params, agent_.parameters());
+  nn::copy_parameters(agent_.parameters(), target_agent_.parameters());
+  last_target_update_episode_ = 0;
+  updates_ = 0;
 }
 
 }  // namespace spd::marl

@@ -46,6 +46,13 @@ class QmixLearner {
   // Networks, targets, optimiser state and counters (a checkpoint of the learner).
   void save(std::ostream& out) const;
   void load(std::istream& in);
+  // Downstream fine-tuning from a pretrained skill saved by save(): its agent goes into the
+  // online and the target agent; with `mixer` its mixer into both mixers; with `optimizer` its
+  // optimiser state (moments, step count). What is not loaded keeps this learner's fresh
+  // initialisation; counters start at 0. Throws std::runtime_error when shapes differ.
+  void start_from(std::istream& saved, bool mixer, bool optimizer);
+  // The same from agent parameters alone (nn::save_parameters of agent().parameters()).
+  void start_from_agent(std::istream& agent_params);
 
  private:
   envs::EnvSpec spec_;

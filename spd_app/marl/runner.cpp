@@ -64,6 +64,7 @@ int run_episode(envs::MultiAgentEnv& env, const RnnAgent& agent, Controller& con
     episode.reward[std::size_t(t)] = r.reward;
     episode.episode_return += r.reward;
     done = r.terminated;
+    episode.won = r.terminated && r.won;
     episode.terminated[std::size_t(t)] = r.terminated && !(r.time_limit && options.bootstrap_time_limit);
     ++t;
   }

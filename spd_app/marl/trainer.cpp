@@ -10,16 +10,6 @@
 namespace spd::marl {
 
 namespace {
-std::string rng_text(const std::mt19937_64& g) {
-  std::ostringstream s;
-  s << g;
-  return s.str();
-}
-void set_rng(std::mt19937_64& g, const std::string& text) {
-  std::istringstream s(text);
-  s >> g;
-  if (!s) throw std::runtime_error("checkpoint: corrupt random generator state");
-}
 const envs::EnvSpec& checked_spec(const std::unique_ptr<envs::MultiAgentEnv>& env) {
   if (!env) throw std::invalid_argument("QmixTrainer: no environment");
   return env->spec();
@@ -97,8 +87,8 @@ void QmixTrainer::save(std::ostream& out) const {
   bin::write<std::int64_t>(out, episode_);
   bin::write<std::int64_t>(out, last_test_t_);
   bin::write<std::uint8_t>(out, tested_once_ ? 1 : 0);
-  bin::write_string(out, rng_text(rng_));
-  bin::write_string(out, rng_text(test_rng_));
+  bin::write_string(out, bin::rng_text(rng_));
+  bin::write_string(out, bin::rng_text(test_rng_));
   bin::write_string(out, env_->rng_state());
   bin::write_string(out, test_env_->rng_state());
   learner_->save(out);
@@ -111,8 +101,8 @@ void QmixTrainer::load(std::istream& in) {
   episode_ = bin::read<std::int64_t>(in, "episode");
   last_test_t_ = bin::read<std::int64_t>(in, "last test step");
   tested_once_ = bin::read<std::uint8_t>(in, "tested flag") != 0;
-  set_rng(rng_, bin::read_string(in, "trainer rng"));
-  set_rng(test_rng_, bin::read_string(in, "test rng"));
+  bin::set_rng(rng_, bin::read_string(in, "trainer rng"));
+  bin::set_rng(test_rng_, bin::read_string(in, "test rng"));
   env_->set_rng_state(bin::read_string(in, "env rng"));
   test_env_->set_rng_state(bin::read_string(in, "test env rng"));
   learner_->load(in);

@@ -12,11 +12,6 @@ namespace {
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
-std::string rng_text(const std::mt19937_64& g) {
-  std::ostringstream s;
-  s << g;
-  return s.str();
-}
 const envs::EnvSpec& checked_spec(const std::unique_ptr<envs::MultiAgentEnv>& env) {
   if (!env) throw std::invalid_argument("Pretrainer: no environment");
   if (env->synergy_nodes() < 2) throw std::invalid_argument("Pretrainer: the environment defines no synergy-graph nodes");
@@ -49,6 +44,7 @@ Pretrainer::Pretrainer(std::unique_ptr<envs::MultiAgentEnv> env, const marl::Qmi
 
 const marl::RnnAgent& Pretrainer::agent(int skill) const { return skills_.at(std::size_t(skill)).learner->agent(); }
 marl::RnnAgent& Pretrainer::agent(int skill) { return skills_.at(std::size_t(skill)).learner->agent(); }
+const marl::QmixLearner& Pretrainer::learner(int skill) const { return *skills_.at(std::size_t(skill)).learner; }
 
 int Pretrainer::next_skill() {
   if (url_.skill_order == SkillOrder::Random)
@@ -145,7 +141,7 @@ void Pretrainer::save(std::ostream& out) const {
   marl::bin::write<std::int64_t>(out, episode_);
   marl::bin::write<std::int64_t>(out, last_test_t_);
   marl::bin::write<std::uint8_t>(out, tested_once_ ? 1 : 0);
-  marl::bin::write_string(out, rng_text(rng_));
+  marl::bin::write_string(out, marl::bin::rng_text(rng_));
   marl::bin::write_string(out, env_->rng_state());
   for (const Skill& s : skills_) {
     s.learner->save(out);
@@ -165,11 +161,7 @@ void Pretrainer::load(std::istream& in) {
   episode_ = marl::bin::read<std::int64_t>(in, "episode");
   last_test_t_ = marl::bin::read<std::int64_t>(in, "last test step");
   tested_once_ = marl::bin::read<std::uint8_t>(in, "tested flag") != 0;
-  {
-    std::istringstream s(marl::bin::read_string(in, "pretrainer rng"));
-    s >> rng_;
-    if (!s) throw std::runtime_error("checkpoint: corrupt random generator state");
-  }
+  marl::bin::set_rng(rng_, marl::bin::read_string(in, "pretrainer rng"));
   env_->set_rng_state(marl::bin::read_string(in, "env rng"));
   for (Skill& s : skills_) {
     s.learner->load(in);

@@ -54,6 +54,8 @@ class Pretrainer {
   double epsilon() const { return schedule_.at(t_env_); }
   const marl::RnnAgent& agent(int skill) const;
   marl::RnnAgent& agent(int skill);
+  // A skill's whole learner (agent, mixer, targets, optimiser): what fine-tuning starts from.
+  const marl::QmixLearner& learner(int skill) const;
   const envs::EnvSpec& spec() const { return spec_; }
   const PretrainTimes& times() const { return times_; }
 

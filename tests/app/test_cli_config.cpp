@@ -100,13 +100,14 @@ TEST_CASE("cli: the registry has one key per field and each key writes only its 
     CHECK(find_key(k.name) == &k);
   }
   // RunConfig 9 fields, EnvSelection 2, MpeTagConfig 7, QmixConfig 23 (adam_*/rmsprop_* count singly),
-  // UrlConfig 23 (gw_outer_tol/gw_inner_tol count singly).
+  // UrlConfig 23 (gw_outer_tol/gw_inner_tol count singly), FinetuneConfig 9.
   CHECK(per_section["run"] == 9);
   CHECK(per_section["env"] == 2);
   CHECK(per_section["mpe"] == 7);
   CHECK(per_section["qmix"] == 23);
   CHECK(per_section["url"] == 23);
-  CHECK(per_section.size() == 5);
+  CHECK(per_section["finetune"] == 9);
+  CHECK(per_section.size() == 6);
   CHECK(find_key("qmix.nope") == nullptr);
 
   const AppConfig base;
