@@ -359,6 +359,26 @@ DspResult synergy_pattern_discrepancy(const EvaluationData& data, const DspOptio
   r.samples = static_cast<int>(m.subset);
   r.per_skill_mean.assign(m.per_set_mean.begin(), m.per_set_mean.end());
   r.per_skill_std.assign(m.per_set_std.begin(), m.per_set_std.end());
+
+  // The same draws (same seed) on each graph divided by its mean off-diagonal distance.
+  const int n = data.nodes;
+  const std::size_t per_graph = std::size_t(n) * std::size_t(n);
+  double edge_sum = 0.0;
+  long long graphs_seen = 0;
+  for (std::vector<float>& g : graphs)
+    for (std::size_t at = 0; at + per_graph <= g.size(); at += per_graph) {
+      double sum = 0.0;
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+          if (i != j) sum += g[at + std::size_t(i) * std::size_t(n) + std::size_t(j)];
+      const double mean = n > 1 ? sum / double(n * (n - 1)) : 0.0;
+      edge_sum += mean;
+      ++graphs_seen;
+      if (mean > 0.0)
+        for (std::size_t e = 0; e < per_graph; ++e) g[at + e] = float(g[at + e] / mean);
+    }
+  r.mean_edge = graphs_seen > 0 ? edge_sum / double(graphs_seen) : kNaN;
+  r.d_sp_scale_free = gwot::dsp_metric(sets, o).mean;
   return r;
 }
 
@@ -432,7 +452,7 @@ EvaluationSummary summarise_runs(const std::vector<RunEvaluation>& runs) {
            (summary.methods[g].algorithm != run.algorithm || summary.methods[g].label != run.label))
       ++g;
     if (g == summary.methods.size()) {
-      summary.methods.push_back(MethodSummary{run.algorithm, run.label, {}, {}, {}, {}, {}});
+      summary.methods.push_back(MethodSummary{run.algorithm, run.label, {}, {}, {}, {}, {}, {}, {}});
       members.emplace_back();
     }
     summary.methods[g].seeds.push_back(run.run_seed);
@@ -449,6 +469,8 @@ EvaluationSummary summarise_runs(const std::vector<RunEvaluation>& runs) {
     m.dsr = mean_std(column(members[g], [](const RunEvaluation& r) { return r.dsr.dsr; }));
     m.heldout_accuracy = mean_std(column(members[g], [](const RunEvaluation& r) { return r.dsr.heldout_accuracy; }));
     m.d_sp = mean_std(column(members[g], [](const RunEvaluation& r) { return r.dsp.d_sp; }));
+    m.mean_edge = mean_std(column(members[g], [](const RunEvaluation& r) { return r.dsp.mean_edge; }));
+    m.d_sp_scale_free = mean_std(column(members[g], [](const RunEvaluation& r) { return r.dsp.d_sp_scale_free; }));
     if (std::isfinite(m.d_sp.mean) && !(m.d_sp.mean <= summary.d_sp_reference)) {
       summary.d_sp_reference = m.d_sp.mean;
       summary.reference_method = m.label.empty() ? m.algorithm : m.algorithm + " (" + m.label + ")";
@@ -543,17 +565,21 @@ std::string evaluation_markdown(const std::vector<RunEvaluation>& runs, const Ev
   std::string md = "# Skill evaluation\n\n" + settings_text(options);
 
   md += "\n## Methods (mean ± std over seeds)\n\n";
-  md += "| method | runs | seeds | DSR | held-out accuracy | d_sp | normalised d_sp |\n";
-  md += "|---|---|---|---|---|---|---|\n";
+  md += "| method | runs | seeds | DSR | held-out accuracy | d_sp | normalised d_sp | mean node distance | "
+        "scale-free d_sp |\n";
+  md += "|---|---|---|---|---|---|---|---|---|\n";
   for (const MethodSummary& m : summary.methods)
     md += "| " + cell(method_name(m.algorithm, m.label)) + " | " + std::to_string(m.dsr.n) + " | " +
           seed_list(m.seeds) + " | " + plus_minus(m.dsr, 3) + " | " + plus_minus(m.heldout_accuracy, 3) + " | " +
-          plus_minus_significant(m.d_sp) + " | " + plus_minus(m.d_sp_normalised, 3) + " |\n";
+          plus_minus_significant(m.d_sp) + " | " + plus_minus(m.d_sp_normalised, 3) + " | " +
+          plus_minus_significant(m.mean_edge) + " | " + plus_minus_significant(m.d_sp_scale_free) + " |\n";
   md += "\nstd is the population standard deviation over a method's runs (0 for a single run). "
         "Normalised d_sp: each run's d_sp divided by the largest method mean, " +
         significant(summary.d_sp_reference) +
         (summary.reference_method.empty() ? std::string() : " (" + cell(summary.reference_method) + ")") +
-        ", as Table 1 of the paper presents it.\n";
+        ", as Table 1 of the paper presents it. Not in the reference: the mean distance between two "
+        "synergy nodes, and scale-free d_sp, the same draws on graphs divided by their own mean distance "
+        "(squared GW grows with the square of the scale; this measures the shape of the patterns only).\n";
 
   md += "\n## Runs\n\n";
   md += std::string("| run |") + (labels ? " label |" : "") +
@@ -611,13 +637,16 @@ std::string evaluation_json(const std::vector<RunEvaluation>& runs, const Evalua
                          {"samples", r.samples}, {"dsr", r.dsr.dsr}, {"fit_accuracy", r.dsr.fit_accuracy},
                          {"heldout_accuracy", r.dsr.heldout_accuracy}, {"heldout_dsr", r.dsr.heldout_dsr},
                          {"heldout_samples", r.dsr.heldout_samples}, {"d_sp", r.dsp.d_sp},
+                         {"mean_edge", r.dsp.mean_edge}, {"d_sp_scale_free", r.dsp.d_sp_scale_free},
                          {"d_sp_samples", r.dsp.samples}, {"per_skill", per_skill}});
   }
   j["methods"] = json::array();
   for (const MethodSummary& m : summary.methods)
     j["methods"].push_back({{"algorithm", m.algorithm}, {"label", m.label}, {"seeds", m.seeds},
                             {"dsr", mean_std_json(m.dsr)}, {"heldout_accuracy", mean_std_json(m.heldout_accuracy)},
-                            {"d_sp", mean_std_json(m.d_sp)}, {"d_sp_normalised", mean_std_json(m.d_sp_normalised)}});
+                            {"d_sp", mean_std_json(m.d_sp)}, {"d_sp_normalised", mean_std_json(m.d_sp_normalised)},
+                            {"mean_edge", mean_std_json(m.mean_edge)},
+                            {"d_sp_scale_free", mean_std_json(m.d_sp_scale_free)}});
   j["d_sp_reference"] = summary.d_sp_reference;
   j["reference_method"] = summary.reference_method;
   return j.dump(2) + "\n";

@@ -121,6 +121,11 @@ struct DspResult {
   double d_sp = 0.0;
   std::vector<double> per_skill_mean, per_skill_std;  // over the draws
   int samples = 0;
+  // Not in the reference, to tell shape from size: the mean distance between two synergy nodes
+  // (over all graphs of all skills), and d_sp of the same draws on graphs divided by their own
+  // mean distance (squared GW grows with the square of the scale; this one does not).
+  double mean_edge = 0.0;
+  double d_sp_scale_free = 0.0;
 };
 
 // Throws std::invalid_argument when a skill has fewer than options.samples samples.
@@ -170,6 +175,7 @@ struct MethodSummary {
   std::string algorithm, label;
   std::vector<std::uint64_t> seeds;  // run seeds, in input order
   MeanStd dsr, heldout_accuracy, d_sp;
+  MeanStd mean_edge, d_sp_scale_free;
   // Each run's d_sp divided by the largest method mean of d_sp (Table 1's normalisation), so
   // the largest method has mean 1.
   MeanStd d_sp_normalised;

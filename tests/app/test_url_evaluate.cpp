@@ -192,6 +192,8 @@ TEST_CASE("url: d_sp is zero for identical graph distributions and positive othe
     CHECK(r.samples == 8);
     CHECK(r.per_skill_mean.size() == 3);
     CHECK(std::abs(r.d_sp) < 1e-4);
+    CHECK(std::abs(r.d_sp_scale_free) < 1e-4);
+    CHECK(r.mean_edge > 0.5);
   }
   SUBCASE("skills whose configurations are scaled differently") {
     const EvaluationData d = synthetic(3, 2, 10, 4, 4, [&](int z, std::mt19937_64& rng, std::vector<float>& p) {
@@ -209,6 +211,19 @@ TEST_CASE("url: d_sp is zero for identical graph distributions and positive othe
     CHECK(r.d_sp == doctest::Approx((r.per_skill_mean[0] + r.per_skill_mean[1] + r.per_skill_mean[2]) / 3));
     // Same seed, same draws.
     CHECK(synergy_pattern_discrepancy(d, o).d_sp == r.d_sp);
+    // One shape at three sizes: nothing is left once each graph is divided by its mean distance.
+    CHECK(std::abs(r.d_sp_scale_free) < 1e-4);
+    const DspResult unit = synergy_pattern_discrepancy(
+        synthetic(3, 2, 10, 4, 4, [&](int, std::mt19937_64& rng, std::vector<float>& p) { rigid_copy(base, rng, p); }), o);
+    CHECK(r.mean_edge == doctest::Approx(unit.mean_edge * (1.0 + 1.5 + 3.0) / 3).epsilon(1e-4));
+  }
+  SUBCASE("skills with different shapes keep a scale-free discrepancy") {
+    const std::vector<float> line{0.0f, 0.0f, 1.0f, 0.0f, 2.0f, 0.0f, 3.0f, 0.0f};
+    const EvaluationData d = synthetic(2, 2, 10, 4, 4, [&](int z, std::mt19937_64& rng, std::vector<float>& p) {
+      rigid_copy(z == 0 ? base : line, rng, p);
+    });
+    const DspResult r = synergy_pattern_discrepancy(d, o);
+    CHECK(r.d_sp_scale_free > 0.01);
   }
   const EvaluationData few = synthetic(2, 1, 5, 4, 4, [&](int, std::mt19937_64& rng, std::vector<float>& p) {
     rigid_copy(base, rng, p);
@@ -255,13 +270,21 @@ TEST_CASE("url: the Markdown and JSON reports") {
                                   fake_run("runs/spd2", "spd", 2, 0.7, 1.0, 6.0),
                                   fake_run("runs/a|b", "wurl", 3, 0.5, 0.5, 2.5)};
   runs[2].dsr.heldout_accuracy = std::nan("");
+  runs[0].dsp.mean_edge = 1.5;
+  runs[1].dsp.mean_edge = 2.5;
+  runs[2].dsp.mean_edge = 1.0;
+  runs[0].dsp.d_sp_scale_free = 0.25;
+  runs[1].dsp.d_sp_scale_free = 0.75;
+  runs[2].dsp.d_sp_scale_free = 0.25;
   const EvaluationSummary s = summarise_runs(runs);
   const EvaluateOptions o;
   const std::string md = evaluation_markdown(runs, s, o);
-  CHECK(md.find("| method | runs | seeds | DSR | held-out accuracy | d_sp | normalised d_sp |\n|---|---|---|---|---|---|---|\n") !=
+  CHECK(md.find("| method | runs | seeds | DSR | held-out accuracy | d_sp | normalised d_sp | mean node distance | "
+                "scale-free d_sp |\n|---|---|---|---|---|---|---|---|---|\n") != std::string::npos);
+  CHECK(md.find("| spd | 2 | 1, 2 | 0.800 ± 0.100 | 0.900 ± 0.100 | 5 ± 1 | 1.000 ± 0.200 | 2 ± 0.5 | 0.5 ± 0.25 |\n") !=
         std::string::npos);
-  CHECK(md.find("| spd | 2 | 1, 2 | 0.800 ± 0.100 | 0.900 ± 0.100 | 5 ± 1 | 1.000 ± 0.200 |\n") != std::string::npos);
-  CHECK(md.find("| wurl | 1 | 3 | 0.500 ± 0.000 | n/a | 2.5 ± 0 | 0.500 ± 0.000 |\n") != std::string::npos);
+  CHECK(md.find("| wurl | 1 | 3 | 0.500 ± 0.000 | n/a | 2.5 ± 0 | 0.500 ± 0.000 | 1 ± 0 | 0.25 ± 0 |\n") !=
+        std::string::npos);
   CHECK(md.find("runs/a\\|b") != std::string::npos);  // a '|' in a path does not split the cell
   CHECK(md.find("held-out") != std::string::npos);
   CHECK(md.find("80 % of each skill's episodes") != std::string::npos);  // the split is said
