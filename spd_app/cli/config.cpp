@@ -50,11 +50,13 @@ std::string RunConfig::validate() const {
 
 std::string AppConfig::validate() const {
   if (std::string m = run.validate(); !m.empty()) return m;
-  if (env.name != "mpe_tag") return "env.name must be mpe_tag (got '" + env.name + "')";
+  if (env.name != "mpe_tag" && env.name != "football")
+    return "env.name must be mpe_tag or football (got '" + env.name + "')";
   const auto& presets = preset_names();
   if (std::find(presets.begin(), presets.end(), env.preset) == presets.end())
     return "env.preset must be one of simple_tag_v2, spd, spd_downstream (got '" + env.preset + "')";
   if (std::string m = mpe.validate(); !m.empty()) return with_section("mpe", m);
+  if (std::string m = football.validate(); !m.empty()) return with_section("football", m);
   if (std::string m = qmix.validate(); !m.empty()) return with_section("qmix", m);
   if (std::string m = url.validate(); !m.empty()) return with_section("url", m);
   if (std::string m = finetune.validate(); !m.empty()) return with_section("finetune", m);

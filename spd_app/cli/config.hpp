@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cli/errors.hpp"
+#include "envs/football_config.hpp"
 #include "envs/mpe_config.hpp"
 #include "marl/qmix_config.hpp"
 #include "url/finetune_config.hpp"
@@ -37,7 +38,7 @@ struct RunConfig {
 };
 
 struct EnvSelection {
-  std::string name = "mpe_tag";
+  std::string name = "mpe_tag";           // mpe_tag | football
   std::string preset = "spd_downstream";  // simple_tag_v2 | spd | spd_downstream
 };
 
@@ -46,6 +47,7 @@ struct AppConfig {
   EnvSelection env;
   // Initialised from the default preset so that AppConfig{} is already what resolution gives.
   envs::MpeTagConfig mpe = envs::spd_tag_downstream_preset();
+  envs::FootballConfig football;  // env.name = football (GRF academy_3_vs_1_with_keeper)
   marl::QmixConfig qmix;
   url::UrlConfig url;  // unsupervised pretraining (the pretrain and evaluate commands)
   url::FinetuneConfig finetune;  // downstream fine-tuning from pretrained skills (finetune)
@@ -90,7 +92,7 @@ struct ConfigKey {
   std::function<void(AppConfig&, const RawValue&)> set;
 };
 
-// Every key, in section order (run, env, mpe, qmix, url, finetune), each field of the structs exactly once.
+// Every key, in section order (run, env, mpe, football, qmix, url, finetune), each field of the structs exactly once.
 const std::vector<ConfigKey>& config_keys();
 const ConfigKey* find_key(std::string_view name);  // nullptr when unknown
 // "unknown key 'qmix.lrr'; did you mean 'qmix.lr'? valid keys: ..."

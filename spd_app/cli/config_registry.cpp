@@ -256,6 +256,8 @@ std::vector<ConfigKey> build_registry() {
   constexpr auto run = &AppConfig::run;
   constexpr auto env = &AppConfig::env;
   constexpr auto mpe = &AppConfig::mpe;
+  constexpr auto football = &AppConfig::football;
+  using envs::FootballConfig;
   constexpr auto qmix = &AppConfig::qmix;
   constexpr auto url = &AppConfig::url;
   constexpr auto finetune = &AppConfig::finetune;
@@ -276,8 +278,9 @@ std::vector<ConfigKey> build_registry() {
                         "newest checkpoints kept (older ones of this run are deleted)"));
   k.push_back(field_key("run.threads", run, &RunConfig::threads, "worker threads (0 = all cores)"));
 
-  k.push_back(choice_key("env.name", env, &EnvSelection::name, {"mpe_tag"}, {std::string("mpe_tag")},
-                         "environment (MPE predator-prey)"));
+  k.push_back(choice_key("env.name", env, &EnvSelection::name, {"mpe_tag", "football"},
+                         {std::string("mpe_tag"), std::string("football")},
+                         "environment: MPE predator-prey, or GRF-like football (3 vs 1 with keeper)"));
   k.push_back(choice_key("env.preset", env, &EnvSelection::preset, preset_names(), preset_names(),
                          "named mpe.* values, applied before any explicit mpe.* key"));
 
@@ -294,6 +297,21 @@ std::vector<ConfigKey> build_registry() {
                          "who moves the prey: the learner, uniform random actions, or a flee heuristic"));
   k.push_back(field_key("mpe.prey_keeps_learner_slot", mpe, &MpeTagConfig::prey_keeps_learner_slot,
                         "a random/scripted prey stays a (non-acting) learner agent, as SPD downstream"));
+
+  k.push_back(field_key("football.map_style", football, &FootballConfig::map_style,
+                        "SPD map style 0-7: court, random start, possession change (docs/football.md)"));
+  k.push_back(field_key("football.episode_limit", football, &FootballConfig::episode_limit,
+                        "steps per episode (100 ms each; SPD's wrapper: 150)"));
+  k.push_back(field_key("football.game_duration", football, &FootballConfig::game_duration,
+                        "GRF game_duration in engine steps (the scenario: 400)"));
+  k.push_back(field_key("football.right_difficulty", football, &FootballConfig::right_difficulty,
+                        "built-in opponents' difficulty (GRF default 0.6)"));
+  k.push_back(field_key("football.left_difficulty", football, &FootballConfig::left_difficulty,
+                        "our keeper's AI and our players' stats (GRF default 1.0)"));
+  k.push_back(field_key("football.win_reward", football, &FootballConfig::win_reward,
+                        "reward of the step our team scores (SPD: 100; map style 7 pays a tenth)"));
+  k.push_back(field_key("football.end_reward", football, &FootballConfig::end_reward,
+                        "reward of any other terminal step (SPD: -1)"));
 
   k.push_back(field_key("qmix.rnn_hidden_dim", qmix, &QmixConfig::rnn_hidden_dim, "agent GRU width (pymarl: 64)"));
   k.push_back(field_key("qmix.mixing_embed_dim", qmix, &QmixConfig::mixing_embed_dim, "mixer embedding width"));

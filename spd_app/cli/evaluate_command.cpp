@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/atomic_file.hpp"
+#include "cli/env_factory.hpp"
 #include "cli/errors.hpp"
 
 namespace spd::cli {
@@ -25,7 +26,7 @@ PretrainingRun load_pretraining_run(const fs::path& dir) {
   if (!fs::is_directory(dir / "models", ec))
     throw UsageError("run '" + dir.string() +
                      "': no models/ directory (not a pretraining run, or none has reached its first checkpoint)");
-  run.policies = url::load_skill_policies(dir, run.config.mpe, run.config.qmix, run.config.url.skills);
+  run.policies = url::load_skill_policies(dir, make_env(run.config, 0)->spec(), run.config.qmix, run.config.url.skills);
   return run;
 }
 
@@ -67,7 +68,7 @@ int run_evaluate(const EvaluateRequest& request) {
     args.push_back(parse_run_argument(text));
     loaded.push_back(load_pretraining_run(args.back().dir));
     const PretrainingRun& run = loaded.back();
-    const long long steps = static_cast<long long>(request.options.episodes) * run.config.mpe.episode_limit;
+    const long long steps = static_cast<long long>(request.options.episodes) * run.policies.spec.episode_limit;
     if (request.options.dsp.samples > steps)
       throw UsageError("--dsp-samples " + std::to_string(request.options.dsp.samples) + " exceeds the " +
                        std::to_string(steps) + " steps per skill of --episodes " +
@@ -84,7 +85,7 @@ int run_evaluate(const EvaluateRequest& request) {
     const std::string name = request.runs[i];
     std::cerr << "evaluate " << name << " (" << run.algorithm << ", " << run.config.url.skills << " skills, seed "
               << seed << ")\n";
-    url::RunEvaluation r = url::evaluate_skills(run.policies, run.config.mpe, request.options, seed,
+    url::RunEvaluation r = url::evaluate_skills(run.policies, [&run](std::uint64_t s) { return make_env(run.config, s); }, request.options, seed,
                                                 [](const std::string& line) { std::cerr << "  " << line << "\n"; });
     r.run = args[i].dir.string();
     r.label = args[i].label;

@@ -23,6 +23,7 @@
 #include "cli/render.hpp"
 #include "cli/run_dir.hpp"
 #include "cli/train_command.hpp"
+#include "envs/football_replay.hpp"
 #include "envs/replay.hpp"
 
 namespace fs = std::filesystem;
@@ -67,8 +68,8 @@ struct RenderArgs {
 };
 
 struct ReplayArgs {
-  std::string env = "mpe_tag", init, actions, out;
-  int prey = 1;
+  std::string env = "mpe_tag", init, actions, out, seed = "1";
+  int prey = 1, map_style = -1;  // -1: not given
   bool force = false;
 };
 
@@ -120,15 +121,18 @@ std::string key_word(const AppConfig& config, const char* key) { return format_v
 
 // As build_config, with pretraining's default preset (spd: the prey is a learner agent, as in
 // the reference's pretraining) below every source, and --algo / --skills after --env.
+// Football's defaults follow the reference's football configuration: beta_r 10 (MPE: 1).
 AppConfig build_pretrain_config(const PretrainArgs& args) {
+  std::vector<Assignment> user;
+  if (!args.config_file.empty()) user = read_config_file(args.config_file);
+  if (!args.env.empty()) user.push_back(Assignment{"env.name", RawValue::of_text(args.env), "--env"});
+  if (!args.algo.empty()) user.push_back(Assignment{"url.algorithm", RawValue::of_text(args.algo), "--algo"});
+  if (args.skills != 0) user.push_back(Assignment{"url.skills", RawValue::of_integer(args.skills), "--skills"});
+  for (const std::string& o : args.overrides) user.push_back(parse_override(o));
   std::vector<Assignment> assignments{Assignment{"env.preset", RawValue::of_text("spd"), "pretrain"}};
-  if (!args.config_file.empty())
-    for (Assignment& a : read_config_file(args.config_file)) assignments.push_back(std::move(a));
-  if (!args.env.empty()) assignments.push_back(Assignment{"env.name", RawValue::of_text(args.env), "--env"});
-  if (!args.algo.empty()) assignments.push_back(Assignment{"url.algorithm", RawValue::of_text(args.algo), "--algo"});
-  if (args.skills != 0)
-    assignments.push_back(Assignment{"url.skills", RawValue::of_integer(args.skills), "--skills"});
-  for (const std::string& o : args.overrides) assignments.push_back(parse_override(o));
+  if (resolve_config(user).env.name == "football")
+    assignments.push_back(Assignment{"url.beta_r", RawValue::of_float(10.0), "pretrain (football)"});
+  for (Assignment& a : user) assignments.push_back(std::move(a));
   AppConfig config = resolve_config(assignments);
   require_valid(config);
   return config;
@@ -243,9 +247,20 @@ int render_command(const RenderArgs& args) {
   return run_render(request);
 }
 
+std::optional<std::uint64_t> parse_seed(const std::string& text);
+
+// MPE replays from an explicit start state (--init); football from a map style's start state
+// drawn with --seed, as the environment draws it.
 int replay_command(const ReplayArgs& args) {
-  if (args.env != "mpe_tag") throw UsageError("replay: --env must be mpe_tag (got '" + args.env + "')");
-  for (const auto& [option, file] : {std::pair{"--init", args.init}, std::pair{"--actions", args.actions}}) {
+  const bool football = args.env == "football";
+  if (!football && args.env != "mpe_tag")
+    throw UsageError("replay: --env must be mpe_tag or football (got '" + args.env + "')");
+  if (football && !args.init.empty()) throw UsageError("replay --env football: no --init (the map style's start is used)");
+  if (!football && args.init.empty()) throw UsageError("replay --env mpe_tag: --init STATE.json is required");
+  if (!football && args.map_style >= 0) throw UsageError("replay: --map-style belongs to --env football");
+  std::vector<std::pair<const char*, std::string>> inputs{{"--actions", args.actions}};
+  if (!football) inputs.insert(inputs.begin(), {"--init", args.init});
+  for (const auto& [option, file] : inputs) {
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) throw UsageError(std::string(option) + ": no such file '" + file + "'");
   }
@@ -253,8 +268,20 @@ int replay_command(const ReplayArgs& args) {
   std::error_code ec;
   if (fs::exists(out, ec) && !args.force)
     throw UsageError("--out: '" + out.string() + "' exists; use --force to replace it or choose another file");
-  const std::string trace = spd::envs::replay_mpe_csv(read_file(args.init), read_file(args.actions), args.prey,
-                                                      args.init, args.actions);
+  std::string trace;
+  if (football) {
+    std::uint64_t seed = 1;
+    try {
+      seed = parse_seed(args.seed).value_or(1);
+    } catch (const UsageError& e) {
+      throw UsageError(std::string("--seed: ") + e.what());
+    }
+    const int style = args.map_style >= 0 ? args.map_style : spd::envs::FootballConfig{}.map_style;
+    if (style > 7) throw UsageError("--map-style: expected 0-7 (got " + std::to_string(style) + ")");
+    trace = spd::envs::replay_football_csv(read_file(args.actions), style, seed, args.actions);
+  } else {
+    trace = spd::envs::replay_mpe_csv(read_file(args.init), read_file(args.actions), args.prey, args.init, args.actions);
+  }
   if (out.has_parent_path()) fs::create_directories(out.parent_path());
   write_file_atomic(out, trace);
   std::cout << "wrote " << out.string() << "\n";
@@ -283,14 +310,14 @@ int config_command(const ConfigArgs& args) {
 }
 
 int run(int argc, char** argv) {
-  CLI::App app{"spd_app: multi-agent skill discovery (SPD) and QMIX on MPE predator-prey", "spd_app"};
+  CLI::App app{"spd_app: multi-agent skill discovery (SPD) and QMIX on MPE predator-prey and football", "spd_app"};
   app.set_version_flag("--version", std::string("spd_app, built on gwot ") + gwot::version_string);
   app.require_subcommand(1, 1);
   app.footer("Run 'spd_app <command> --help' for a command's options. Documentation: docs/spd_app.md");
 
   TrainArgs train_args;
   CLI::App* train = app.add_subcommand("train", "Train plain QMIX on the extrinsic reward");
-  train->add_option("--env", train_args.env, "environment: mpe_tag (default: env.name of the configuration)");
+  train->add_option("--env", train_args.env, "environment: mpe_tag | football (default: env.name of the configuration)");
   train->add_option("--config", train_args.config_file, "configuration file (.toml or .json)");
   train->add_option("--run-dir", train_args.run_dir,
                     "run directory (default: runs/<run.name>, or runs/<env>-qmix-<date>-<time>)");
@@ -303,7 +330,7 @@ int run(int argc, char** argv) {
 
   PretrainArgs pretrain_args;
   CLI::App* pretrain = app.add_subcommand("pretrain", "Discover skills without reward: SPD, DIAYN or WURL");
-  pretrain->add_option("--env", pretrain_args.env, "environment: mpe_tag (default: env.name of the configuration)");
+  pretrain->add_option("--env", pretrain_args.env, "environment: mpe_tag | football (default: env.name of the configuration)");
   pretrain->add_option("--algo", pretrain_args.algo, "spd | diayn | wurl (url.algorithm)");
   pretrain->add_option("--skills", pretrain_args.skills, "Z, the number of skills (url.skills)")
       ->check(CLI::PositiveNumber);
@@ -314,8 +341,9 @@ int run(int argc, char** argv) {
                      "continue the run in --run-dir from its last checkpoint (overrides: run.t_max only)");
   pretrain->add_option("overrides", pretrain_args.overrides, kOverridesHelp);
   pretrain->footer(
-      "Precedence: struct defaults <- env.preset (default here: spd) <- --config <- --env, --algo,\n"
-      "--skills <- overrides; env.preset is applied before every explicit mpe.* key.");
+      "Precedence: struct defaults <- env.preset (default here: spd; football: url.beta_r = 10) <-\n"
+      "--config <- --env, --algo, --skills <- overrides; env.preset is applied before every\n"
+      "explicit mpe.* key.");
 
   FinetuneArgs finetune_args;
   CLI::App* finetune = app.add_subcommand(
@@ -378,8 +406,12 @@ int run(int argc, char** argv) {
 
   ReplayArgs replay_args;
   CLI::App* replay = app.add_subcommand("replay", "Replay actions from a start state and write the trajectory");
-  replay->add_option("--env", replay_args.env, "environment: mpe_tag")->capture_default_str();
-  replay->add_option("--init", replay_args.init, "start state (STATE.json)")->required();
+  replay->add_option("--env", replay_args.env, "environment: mpe_tag | football")->capture_default_str();
+  replay->add_option("--init", replay_args.init, "mpe_tag: start state (STATE.json)");
+  replay->add_option("--map-style", replay_args.map_style, "football: map style 0-7 (default 6)")
+      ->check(CLI::NonNegativeNumber);
+  replay->add_option("--seed", replay_args.seed, "football: the seed that draws the start state")
+      ->capture_default_str();
   replay->add_option("--actions", replay_args.actions, "actions, one row per step (ACTIONS.csv)")->required();
   replay->add_option("--out", replay_args.out, "trajectory to write (TRACE.csv)")->required();
   replay->add_option("--prey", replay_args.prey, "number of prey (the last agents of the state)")
@@ -404,7 +436,7 @@ int run(int argc, char** argv) {
   config->add_flag("--markdown", config_args.markdown, "with --list: as a Markdown table");
   config->add_flag("--show", config_args.show, "the resolved configuration as TOML");
   config->add_option("--config", config_args.config_file, "with --show: configuration file (.toml or .json)");
-  config->add_option("--env", config_args.env, "with --show: environment (mpe_tag)");
+  config->add_option("--env", config_args.env, "with --show: environment (mpe_tag | football)");
   config->add_option("overrides", config_args.overrides, kOverridesHelp);
 
   try {

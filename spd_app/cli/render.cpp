@@ -18,7 +18,6 @@ namespace {
 std::size_t usize(int v) { return static_cast<std::size_t>(v); }
 
 constexpr const char* kLandmarkColour = "#8a8a8a";
-constexpr const char* kFont = "DejaVu Sans, Helvetica, Arial, sans-serif";
 
 // A square window on the world: [x0, x0 + span] x [y0, y0 + span].
 struct View {
@@ -131,11 +130,7 @@ std::string draw_panel(const std::vector<EpisodeTrack>& episodes, const View& vi
 std::string draw_legend(const std::vector<EpisodeTrack>& episodes, double left, double y) {
   std::string s;
   double x = left;
-  auto swatch = [&](const std::string& colour, const std::string& label) {
-    s += "<circle cx=\"" + svg_num(x + 6) + "\" cy=\"" + svg_num(y - 4) + "\" r=\"5\" fill=\"" + colour + "\"/>\n";
-    s += "<text x=\"" + svg_num(x + 15) + "\" y=\"" + svg_num(y) + "\" font-size=\"11\">" + xml_escape(label) + "</text>\n";
-    x += 24 + 6.5 * static_cast<double>(label.size());
-  };
+  auto swatch = [&](const std::string& colour, const std::string& label) { s += legend_swatch(x, y, colour, label); };
   const int predators = count_predators(episodes);
   bool landmark = false;
   if (!episodes.empty())
@@ -151,13 +146,6 @@ std::string draw_legend(const std::vector<EpisodeTrack>& episodes, double left, 
   s += "<text x=\"" + svg_num(left) + "\" y=\"" + svg_num(y + 16) +
        "\" font-size=\"11\" fill=\"#555\">a disc per state, fainter = earlier; outlined = the last state</text>\n";
   return s;
-}
-
-std::string svg_open(double width, double height) {
-  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" +
-         svg_num(width) + "\" height=\"" + svg_num(height) + "\" viewBox=\"0 0 " + svg_num(width) + " " + svg_num(height) +
-         "\" font-family=\"" + kFont + "\" font-size=\"12\">\n<rect x=\"0\" y=\"0\" width=\"" + svg_num(width) +
-         "\" height=\"" + svg_num(height) + "\" fill=\"white\"/>\n";
 }
 
 }  // namespace

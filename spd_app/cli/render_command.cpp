@@ -5,6 +5,7 @@
 #include "cli/errors.hpp"
 #include "cli/evaluate_command.hpp"
 #include "cli/render.hpp"
+#include "cli/render_football.hpp"
 
 namespace spd::cli {
 
@@ -43,7 +44,25 @@ int run_render(const RenderRequest& request) {
   const std::string episodes = std::to_string(request.episodes) + " greedy episode" + (request.episodes == 1 ? "" : "s");
 
   std::string svg;
-  if (request.skill) {
+  if (run.config.env.name == "football") {
+    const std::string what = run.algorithm + ", map style " + std::to_string(run.config.football.map_style) + ", " +
+                             episodes;
+    if (request.skill) {
+      const auto tracks = record_football_episodes(run.config.football, run.policies, *request.skill, request.episodes, seed);
+      svg = render_football_svg(tracks, name + ": skill " + std::to_string(*request.skill) + " (" + what + ", seed " +
+                                            std::to_string(seed) + ")");
+    } else {
+      std::vector<std::vector<FootballTrack>> tracks;
+      std::vector<std::string> titles;
+      for (int z = 0; z < skills; ++z) {
+        tracks.push_back(record_football_episodes(run.config.football, run.policies, z, request.episodes, seed));
+        titles.push_back("skill " + std::to_string(z));
+      }
+      svg = render_football_grid_svg(tracks, titles,
+                                     name + ": " + std::to_string(skills) + " skills (" + what + " each, seed " +
+                                         std::to_string(seed) + ")");
+    }
+  } else if (request.skill) {
     const auto tracks = record_skill_episodes(run.config.mpe, run.policies, *request.skill, request.episodes, seed);
     svg = render_skill_svg(tracks, name + ": skill " + std::to_string(*request.skill) + " (" + run.algorithm + ", " +
                                        episodes + ", seed " + std::to_string(seed) + ")");

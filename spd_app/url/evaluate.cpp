@@ -75,12 +75,16 @@ marl::AgentInputLayout skill_input_layout(const envs::EnvSpec& spec, const marl:
   return marl::AgentInputLayout{spec.obs_dim, spec.n_actions, spec.n_agents, qmix.obs_last_action, qmix.obs_agent_id};
 }
 
-SkillPolicies load_skill_policies(const fs::path& run_dir, const envs::MpeTagConfig& mpe,
-                                  const marl::QmixConfig& qmix, int skills) {
+EnvFactory mpe_env_factory(const envs::MpeTagConfig& mpe) {
+  return [mpe](std::uint64_t seed) { return envs::make_mpe_tag(mpe, seed); };
+}
+
+SkillPolicies load_skill_policies(const fs::path& run_dir, const envs::EnvSpec& spec, const marl::QmixConfig& qmix,
+                                  int skills) {
   if (skills < 1) throw std::invalid_argument("load_skill_policies: need at least one skill (got " +
                                               std::to_string(skills) + ")");
   SkillPolicies p;
-  p.spec = envs::make_mpe_tag(mpe, 0)->spec();
+  p.spec = spec;
   p.layout = skill_input_layout(p.spec, qmix);
   p.hidden_dim = qmix.rnn_hidden_dim;
   p.agents.reserve(usize(skills));
@@ -140,12 +144,12 @@ std::string EvaluationData::validate() const {
   return {};
 }
 
-EvaluationData collect_greedy_samples(const SkillPolicies& policies, const envs::MpeTagConfig& mpe, int episodes,
+EvaluationData collect_greedy_samples(const SkillPolicies& policies, const EnvFactory& make_env, int episodes,
                                       std::uint64_t seed, int threads) {
   if (episodes < 1) throw std::invalid_argument("collect_greedy_samples: episodes must be >= 1");
   const int Z = static_cast<int>(policies.agents.size());
   EvaluationData data;
-  data.nodes = envs::make_mpe_tag(mpe, seed)->synergy_nodes();
+  data.nodes = make_env(seed)->synergy_nodes();
   if (data.nodes < 1) throw std::runtime_error("collect_greedy_samples: the environment has no synergy-graph nodes");
   data.skills.resize(usize(Z));
   const std::size_t coords = 2 * usize(data.nodes);
@@ -155,7 +159,7 @@ EvaluationData collect_greedy_samples(const SkillPolicies& policies, const envs:
 #pragma omp parallel for schedule(dynamic) num_threads(std::max(1, std::min(team, Z)))
   for (int z = 0; z < Z; ++z) {
     try {
-      auto env = envs::make_mpe_tag(mpe, seed);
+      auto env = make_env(seed);
       marl::Controller controller(policies.spec, policies.layout, policies.hidden_dim);
       SkillSamples& out = data.skills[usize(z)];
       const std::size_t per_episode = usize(policies.spec.episode_limit) * coords;
@@ -416,11 +420,11 @@ RunEvaluation evaluate_samples(const EvaluationData& data, const EvaluateOptions
   return r;
 }
 
-RunEvaluation evaluate_skills(const SkillPolicies& policies, const envs::MpeTagConfig& mpe,
+RunEvaluation evaluate_skills(const SkillPolicies& policies, const EnvFactory& make_env,
                               const EvaluateOptions& options, std::uint64_t eval_seed, const ProgressNote& note) {
   if (std::string m = options.validate(); !m.empty()) throw std::invalid_argument("evaluate: " + m);
   Stopwatch clock;
-  const EvaluationData data = collect_greedy_samples(policies, mpe, options.episodes, eval_seed, options.threads);
+  const EvaluationData data = collect_greedy_samples(policies, make_env, options.episodes, eval_seed, options.threads);
   if (note)
     note("greedy episodes: " + std::to_string(data.skills.size()) + " skills x " + std::to_string(options.episodes) +
          " (" + clock.lap() + ")");

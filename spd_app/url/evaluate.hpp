@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -37,11 +38,19 @@ struct SkillPolicies {
 
 // The agent input layout a skill's network was built with (the contract of the pretraining loop).
 marl::AgentInputLayout skill_input_layout(const envs::EnvSpec& spec, const marl::QmixConfig& qmix);
-// Z agents shaped for the environment make_mpe_tag(mpe, ...) builds, with qmix's widths, each
-// loaded from skill_model_path(run_dir, z). Throws std::runtime_error naming the file that is
-// missing or whose parameters do not match those shapes.
-SkillPolicies load_skill_policies(const std::filesystem::path& run_dir, const envs::MpeTagConfig& mpe,
+// Builds the environment the skills were trained in, seeded (evaluation is environment-neutral).
+using EnvFactory = std::function<std::unique_ptr<envs::MultiAgentEnv>(std::uint64_t seed)>;
+EnvFactory mpe_env_factory(const envs::MpeTagConfig& mpe);
+
+// Z agents shaped for the environment `spec` describes, with qmix's widths, each loaded from
+// skill_model_path(run_dir, z). Throws std::runtime_error naming the file that is missing or
+// whose parameters do not match those shapes.
+SkillPolicies load_skill_policies(const std::filesystem::path& run_dir, const envs::EnvSpec& spec,
                                   const marl::QmixConfig& qmix, int skills);
+inline SkillPolicies load_skill_policies(const std::filesystem::path& run_dir, const envs::MpeTagConfig& mpe,
+                                         const marl::QmixConfig& qmix, int skills) {
+  return load_skill_policies(run_dir, mpe_env_factory(mpe)(0)->spec(), qmix, skills);
+}
 
 // ---- greedy play -----------------------------------------------------------------------------
 
@@ -70,8 +79,12 @@ struct EvaluationData {
 // `episodes` greedy episodes of every skill. Every skill plays from the same start states (the
 // environment of each skill is seeded with `seed`), so skills differ by their policies only.
 // Skills run in parallel on up to `threads` threads (0: all cores).
-EvaluationData collect_greedy_samples(const SkillPolicies& policies, const envs::MpeTagConfig& mpe, int episodes,
+EvaluationData collect_greedy_samples(const SkillPolicies& policies, const EnvFactory& make_env, int episodes,
                                       std::uint64_t seed, int threads = 0);
+inline EvaluationData collect_greedy_samples(const SkillPolicies& policies, const envs::MpeTagConfig& mpe,
+                                             int episodes, std::uint64_t seed, int threads = 0) {
+  return collect_greedy_samples(policies, mpe_env_factory(mpe), episodes, seed, threads);
+}
 
 // ---- DSR -------------------------------------------------------------------------------------
 
@@ -158,9 +171,14 @@ using ProgressNote = std::function<void(const std::string& line)>;
 
 // Greedy episodes, DSR and d_sp of one run's skills, seeds derived from eval_seed. The caller
 // fills run, label, algorithm and run_seed.
-RunEvaluation evaluate_skills(const SkillPolicies& policies, const envs::MpeTagConfig& mpe,
+RunEvaluation evaluate_skills(const SkillPolicies& policies, const EnvFactory& make_env,
                               const EvaluateOptions& options, std::uint64_t eval_seed,
                               const ProgressNote& note = {});
+inline RunEvaluation evaluate_skills(const SkillPolicies& policies, const envs::MpeTagConfig& mpe,
+                                     const EvaluateOptions& options, std::uint64_t eval_seed,
+                                     const ProgressNote& note = {}) {
+  return evaluate_skills(policies, mpe_env_factory(mpe), options, eval_seed, note);
+}
 // The same on samples already collected (tests, other environments).
 RunEvaluation evaluate_samples(const EvaluationData& data, const EvaluateOptions& options, std::uint64_t eval_seed,
                                const ProgressNote& note = {});

@@ -100,14 +100,15 @@ TEST_CASE("cli: the registry has one key per field and each key writes only its 
     CHECK(find_key(k.name) == &k);
   }
   // RunConfig 9 fields, EnvSelection 2, MpeTagConfig 7, QmixConfig 23 (adam_*/rmsprop_* count singly),
-  // UrlConfig 23 (gw_outer_tol/gw_inner_tol count singly), FinetuneConfig 9.
+  // UrlConfig 23 (gw_outer_tol/gw_inner_tol count singly), FinetuneConfig 9, FootballConfig 7.
   CHECK(per_section["run"] == 9);
   CHECK(per_section["env"] == 2);
   CHECK(per_section["mpe"] == 7);
   CHECK(per_section["qmix"] == 23);
   CHECK(per_section["url"] == 23);
   CHECK(per_section["finetune"] == 9);
-  CHECK(per_section.size() == 6);
+  CHECK(per_section["football"] == 7);
+  CHECK(per_section.size() == 7);
   CHECK(find_key("qmix.nope") == nullptr);
 
   const AppConfig base;
@@ -239,7 +240,7 @@ TEST_CASE("cli: override values are parsed by type with messages naming the key"
   CHECK(override_error("qmix.optimizer=sgd") == "qmix.optimizer: expected one of adam|rmsprop, got 'sgd'");
   CHECK(override_error("mpe.prey_control=Random") ==
         "mpe.prey_control: expected one of learner|random|scripted, got 'Random'");
-  CHECK(override_error("env.name=football") == "env.name: expected one of mpe_tag, got 'football'");
+  CHECK(override_error("env.name=atari") == "env.name: expected one of mpe_tag|football, got 'atari'");
   CHECK(override_error("run.seed=-1") == "run.seed: must be >= 0, got -1");
   CHECK(override_error("run.seed=99999999999999999999") ==
         "run.seed: 99999999999999999999 is out of range (0 to 18446744073709551615)");
@@ -409,8 +410,8 @@ TEST_CASE("cli: spd_app exits 2 with a message for usage and configuration error
   CHECK(starts_with(err, "spd_app: error: unknown key 'qmix.lrr'; did you mean 'qmix.lr'?"));
   CHECK(run_exe("train qmix.lr=abc", &err) == 2);
   CHECK(err == "spd_app: error: qmix.lr: expected a number, got 'abc'\n");
-  CHECK(run_exe("train --env football", &err) == 2);
-  CHECK(err == "spd_app: error: --env: env.name: expected one of mpe_tag, got 'football'\n");
+  CHECK(run_exe("train --env atari", &err) == 2);
+  CHECK(err == "spd_app: error: --env: env.name: expected one of mpe_tag|football, got 'atari'\n");
   CHECK(run_exe("config", &err) == 2);
   CHECK(err == "spd_app: error: config: give exactly one of --list and --show\n");
 

@@ -281,7 +281,7 @@ TEST_CASE("cli: spd_app plot and replay from the command line") {
   CHECK(status_of(replay) == 2);  // the trace exists
   CHECK(status_of(replay + " --force") == 0);
   CHECK(status_of(replay + " --force --prey 0") == 2);
-  CHECK(status_of(replay + " --force --env football") == 2);
+  CHECK(status_of(replay + " --force --env atari") == 2);
   std::ofstream(tmp.path / "actions.csv") << "1,9\n";  // a bad action: a runtime failure, status 1
   CHECK(status_of(replay + " --force") == 1);
   CHECK(status_of(exe + " replay --init none.json --actions none.csv --out " + (tmp.path / "t2.csv").string()) == 2);
