@@ -423,7 +423,9 @@ int run(int argc, char** argv) {
   std::vector<std::string> plot_runs_args;
   std::string plot_out;
   CLI::App* plot = app.add_subcommand("plot", "Plot learning curves of runs (SVG; PNG with rsvg-convert)");
-  plot->add_option("runs", plot_runs_args, "run directories (or metrics.csv files)")->required();
+  plot->add_option("runs", plot_runs_args,
+                    "run directories (or metrics.csv files); LABEL:RUN runs are drawn as one curve, their mean")
+      ->required();
   plot->add_option("--x", plot_request.x, "column for the x axis")->capture_default_str();
   plot->add_option("--y", plot_request.y, "column for the y axis")->capture_default_str();
   plot->add_option("--out", plot_out, "SVG file to write (default: <y>.svg); the PNG goes next to it");

@@ -1,5 +1,7 @@
 #include "cli/plot.hpp"
 
+#include "cli/evaluate_command.hpp"
+
 #include "cli/svg_text.hpp"
 
 #include <spawn.h>
@@ -293,6 +295,36 @@ int run_program(const std::vector<std::string>& args) {
 
 }  // namespace
 
+Series mean_series(const std::vector<Series>& runs, const std::string& name) {
+  Series out;
+  out.name = name;
+  const Series* grid = nullptr;
+  for (const Series& r : runs)
+    if (!grid || r.x.size() > grid->x.size()) grid = &r;
+  if (!grid) return out;
+  for (const double x : grid->x) {
+    double sum = 0.0;
+    int n = 0;
+    for (const Series& r : runs) {
+      if (r.x.empty() || x < r.x.front() || x > r.x.back()) continue;
+      const auto hi = std::lower_bound(r.x.begin(), r.x.end(), x);
+      const std::size_t j = static_cast<std::size_t>(hi - r.x.begin());
+      if (r.x[j] == x || j == 0) {
+        sum += r.y[j];
+      } else {
+        const double t = (x - r.x[j - 1]) / (r.x[j] - r.x[j - 1]);
+        sum += r.y[j - 1] + t * (r.y[j] - r.y[j - 1]);
+      }
+      ++n;
+    }
+    if (n > 0) {
+      out.x.push_back(x);
+      out.y.push_back(sum / n);
+    }
+  }
+  return out;
+}
+
 PlotReport plot_runs(const PlotRequest& request) {
   if (request.runs.empty()) throw UsageError("plot: no runs given");
   PlotReport report;
@@ -309,20 +341,42 @@ PlotReport plot_runs(const PlotRequest& request) {
   }
 
   std::vector<Series> series;
+  std::vector<fs::path> paths;
   std::map<std::string, int> seen;
+  // Groups in order of first appearance: label -> (index into series of its mean, members).
+  std::vector<std::pair<std::string, std::vector<Series>>> groups;
   bool any_points = false;
-  for (const fs::path& run : request.runs) {
-    Series s = load_series(run, request.x, request.y);
-    ++seen[s.name];
+  for (const fs::path& arg : request.runs) {
+    const RunArgument a = parse_run_argument(arg.string());
+    Series s = load_series(a.dir, request.x, request.y);
     if (s.x.empty())
-      report.notes.push_back("run '" + run.string() + "' has no rows with both " + request.x + " and " + request.y);
+      report.notes.push_back("run '" + a.dir.string() + "' has no rows with both " + request.x + " and " + request.y);
     any_points = any_points || !s.x.empty();
-    series.push_back(std::move(s));
+    if (a.label.empty()) {
+      ++seen[s.name];
+      series.push_back(std::move(s));
+      paths.push_back(a.dir);
+      continue;
+    }
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& e) { return e.first == a.label; });
+    if (g == groups.end()) {
+      groups.emplace_back(a.label, std::vector<Series>{});
+      g = groups.end() - 1;
+      series.push_back(Series{"\x01" + a.label, {}, {}});  // placeholder, filled below
+      paths.push_back(a.label);
+    }
+    g->second.push_back(std::move(s));
   }
   if (!any_points) throw UsageError("plot: no run has a row with both " + request.x + " and " + request.y);
+  for (Series& s : series) {
+    if (s.name.empty() || s.name[0] != '\x01') continue;
+    const std::string label = s.name.substr(1);
+    const auto& members = std::find_if(groups.begin(), groups.end(), [&](const auto& e) { return e.first == label; })->second;
+    s = mean_series(members, members.size() == 1 ? label : label + " (mean of " + std::to_string(members.size()) + ")");
+  }
   // Runs named alike (runs/a/seed1, runs/b/seed1) are labelled by path so the legend tells them apart.
   for (std::size_t i = 0; i < series.size(); ++i)
-    if (seen[series[i].name] > 1) series[i].name = request.runs[i].string();
+    if (seen.count(series[i].name) && seen[series[i].name] > 1) series[i].name = paths[i].string();
 
   PlotStyle style;
   style.title = request.title;

@@ -48,7 +48,14 @@ std::string render_svg(const std::vector<Series>& series, const PlotStyle& style
 // missing run or file, and for a missing column (listing the available ones).
 Series load_series(const std::filesystem::path& run, const std::string& x, const std::string& y);
 
+// The mean of several runs' curves: on the x values of the run with the most points, each run
+// linearly interpolated inside its own x range (never extrapolated), averaged over the runs
+// that cover that x. Named `name`.
+Series mean_series(const std::vector<Series>& runs, const std::string& name);
+
 struct PlotRequest {
+  // Run directories or metrics.csv files; LABEL:RUN puts a run in a group, and every group is
+  // drawn as one curve, the mean of its runs (its legend says how many).
   std::vector<std::filesystem::path> runs;
   std::string x = "step", y = "test_return_mean", title;
   std::filesystem::path out;  // a .svg file; empty: <y>.svg in the current directory

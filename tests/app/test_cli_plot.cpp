@@ -214,6 +214,33 @@ TEST_CASE("cli: plot reads runs, names missing columns, and never overwrites sil
   CHECK(usage_error([&] { plot_runs(request); }).find("no column 'episode'") != std::string::npos);
 }
 
+TEST_CASE("cli: LABEL:RUN groups runs into one curve, their mean") {
+  // Interpolated inside each run's range, on the densest run's x values, never extrapolated.
+  const Series a{"a", {0, 100, 200, 300}, {0, 10, 20, 30}};
+  const Series b{"b", {0, 150, 250}, {10, 25, 35}};
+  const Series m = mean_series({a, b}, "mean");
+  CHECK(m.name == "mean");
+  CHECK(m.x == std::vector<double>{0, 100, 200, 300});
+  REQUIRE(m.y.size() == 4);
+  CHECK(m.y[0] == doctest::Approx(5));             // (0 + 10) / 2
+  CHECK(m.y[1] == doctest::Approx((10 + 20) / 2.0));  // b at 100: 10 + 15 * 100 / 150 = 20
+  CHECK(m.y[2] == doctest::Approx((20 + 30) / 2.0));  // b at 200: 25 + 10 * 50 / 100 = 30
+  CHECK(m.y[3] == doctest::Approx(30));            // b ends at 250: only a
+  CHECK(mean_series({}, "none").x.empty());
+
+  TempDir tmp;
+  write_run(tmp.path / "s1", {{0, 0}, {100, 10}});
+  write_run(tmp.path / "s2", {{0, 2}, {100, 20}});
+  write_run(tmp.path / "other", {{0, 5}, {100, 5}});
+  PlotRequest request;
+  request.runs = {"spd:" + (tmp.path / "s1").string(), (tmp.path / "other").string(), "spd:" + (tmp.path / "s2").string()};
+  request.out = tmp.path / "grouped.svg";
+  const std::string svg = slurp(plot_runs(request).svg);
+  CHECK(occurrences(svg, "<path ") == 2);  // the spd mean and the ungrouped run
+  CHECK(svg.find(">spd (mean of 2)</text>") != std::string::npos);
+  CHECK(svg.find(">other</text>") != std::string::npos);
+}
+
 TEST_CASE("cli: plot without rsvg-convert writes the SVG and says so") {
   TempDir tmp;
   write_run(tmp.path / "a", {{0, 1}, {10, 2}});
