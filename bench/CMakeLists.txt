@@ -26,4 +26,7 @@ if(TARGET spd_envs)
   add_executable(mpe_steps_peer peers/mpe_steps_peer.cpp)
   target_link_libraries(mpe_steps_peer PRIVATE spd_envs gwot_build_flags)
   set_target_properties(mpe_steps_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/peers)
+  # Football environment steps/s (docs/football.md, "Throughput").
+  add_executable(football_steps football_steps.cpp)
+  target_link_libraries(football_steps PRIVATE spd_envs gwot_build_flags)
 endif()
