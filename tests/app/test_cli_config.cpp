@@ -469,3 +469,15 @@ TEST_CASE("cli: pretrain maps --algo and --skills to url keys and starts from th
   CHECK(run_exe("pretrain --resume --run-dir " + dir.string() + " url.skills=4", &err) == 2);
   CHECK(err.find("only run.t_max may be overridden") != std::string::npos);
 }
+
+TEST_CASE("cli: every named configuration in configs/ loads and is valid") {
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(SPD_TEST_SOURCE_DIR) / "configs")) {
+    if (entry.path().extension() != ".toml") continue;
+    CAPTURE(entry.path().string());
+    const AppConfig c = resolve_config(read_config_file(entry.path()));
+    CHECK(c.validate() == "");
+    ++files;
+  }
+  CHECK(files >= 5);
+}
