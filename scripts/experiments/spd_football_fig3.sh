@@ -53,7 +53,7 @@ for seed in 1 2 3; do
   done
 done
 # shellcheck disable=SC2086
-xargs -P 2 -L 1 sh -c 'n=$0 s=$1; shift 2; exec scripts/experiments/finetune_one.sh "'"$app"'" "'"$out"'" "$n" "$s" "$@" '"$ft_common" \
+xargs -P 2 -L 1 sh -c 'n=$0 s=$1; shift; exec scripts/experiments/finetune_one.sh "'"$app"'" "'"$out"'" "$n" "$s" "$@" '"$ft_common" \
   < "$out/finetune_jobs.txt"
 
 # 3. Figures: the win-rate curves (mean over seeds) per task, the final win rates, the skills.
@@ -81,7 +81,7 @@ done
           NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "test_win_rate") w = i; if ($i == "skill") k = i } next }
           $w != "" { n++; v[n] = $w; if (k && $k != "") skill = $k }
           END { s = 0; m = (n < 5 ? n : 5); for (i = n - m + 1; i <= n; i++) s += v[i];
-                printf "%s %s %s %s\n", run, v[n], s / m, (skill == "" ? "-" : skill) }' "$out/${name}_${init}_s$seed/metrics.csv"
+                printf "%s %s %s %s\n", run, v[n], s / m, (skill == "" || skill == -1 ? "-" : skill) }' "$out/${name}_${init}_s$seed/metrics.csv"
       done | awk -v task="$name" -v init="$init" '
         { n++; f[n] = $2; l[n] = $3; sk = sk (n > 1 ? ", " : "") $4 }
         END { fm = 0; lm = 0; for (i = 1; i <= n; i++) { fm += f[i]; lm += l[i] } fm /= n; lm /= n;
