@@ -69,24 +69,32 @@ for task in $tasks; do
   # shellcheck disable=SC2086
   "$app" plot $args --y test_return_mean --title "football $name: greedy test return (mean of 3 seeds)" \
     --out "$res/return_$name.svg" --force
+  # shellcheck disable=SC2086
+  "$app" plot $args --y train_win_rate --title "football $name: win rate of the exploring training episodes (mean of 3 seeds)" \
+    --out "$res/train_win_rate_$name.svg" --force
 done
 {
-  echo "| task | start | final win rate (mean ± std, 3 seeds) | win rate, mean of the last 5 tests | selected skills |"
-  echo "|---|---|---|---|---|"
+  echo "| task | start | greedy win rate, last test (mean ± std, 3 seeds) | greedy win rate, mean of the last 5 tests | training win rate, whole run (exploring) | greedy test return, last test | selected skills |"
+  echo "|---|---|---|---|---|---|---|"
   for task in $tasks; do
     name=${task%%:*}
     for init in spd diayn wurl scratch; do
       for seed in 1 2 3; do
         awk -F, -v run="${name}_${init}_s$seed" '
-          NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "test_win_rate") w = i; if ($i == "skill") k = i } next }
-          $w != "" { n++; v[n] = $w; if (k && $k != "") skill = $k }
+          NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "test_win_rate") w = i; if ($i == "skill") k = i;
+                                                 if ($i == "train_win_rate") tw = i; if ($i == "test_return_mean") r = i }
+                    next }
+          $w != "" { n++; v[n] = $w; ret = $r; if (k && $k != "") skill = $k }
+          $tw != "" { nt++; st += $tw }
           END { s = 0; m = (n < 5 ? n : 5); for (i = n - m + 1; i <= n; i++) s += v[i];
-                printf "%s %s %s %s\n", run, v[n], s / m, (skill == "" || skill == -1 ? "-" : skill) }' "$out/${name}_${init}_s$seed/metrics.csv"
+                printf "%s %s %s %s %s %s\n", run, v[n], s / m, (nt ? st / nt : 0), ret,
+                       (skill == "" || skill == -1 ? "-" : skill) }' "$out/${name}_${init}_s$seed/metrics.csv"
       done | awk -v task="$name" -v init="$init" '
-        { n++; f[n] = $2; l[n] = $3; sk = sk (n > 1 ? ", " : "") $4 }
-        END { fm = 0; lm = 0; for (i = 1; i <= n; i++) { fm += f[i]; lm += l[i] } fm /= n; lm /= n;
-              fs = 0; ls = 0; for (i = 1; i <= n; i++) { fs += (f[i] - fm) ^ 2; ls += (l[i] - lm) ^ 2 }
-              printf "| %s | %s | %.3f ± %.3f | %.3f ± %.3f | %s |\n", task, init, fm, sqrt(fs / n), lm, sqrt(ls / n), sk }'
+        function ms(a, n,   i, m, q) { m = 0; for (i = 1; i <= n; i++) m += a[i]; m /= n;
+                                        q = 0; for (i = 1; i <= n; i++) q += (a[i] - m) ^ 2;
+                                        return sprintf("%.3f ± %.3f", m, sqrt(q / n)) }
+        { n++; f[n] = $2; l[n] = $3; t[n] = $4; r[n] = $5; sk = sk (n > 1 ? ", " : "") $6 }
+        END { printf "| %s | %s | %s | %s | %s | %s | %s |\n", task, init, ms(f, n), ms(l, n), ms(t, n), ms(r, n), sk }'
     done
   done
 } > "$res/fig3_table.md"
