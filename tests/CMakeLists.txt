@@ -11,6 +11,8 @@ add_executable(gwot_tests
   test_batched.cpp
 )
 target_link_libraries(gwot_tests PRIVATE gwot::gwot doctest::doctest gwot_build_flags)
+# The library's internal test hooks (libgwot/src/*_test_hooks.hpp), not installed.
+target_include_directories(gwot_tests PRIVATE ${PROJECT_SOURCE_DIR}/libgwot/src)
 add_test(NAME gwot_tests COMMAND gwot_tests)
 
 # Where the yeast PPI benchmark data lives (tests that need it skip with a message when absent).

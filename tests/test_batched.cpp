@@ -25,12 +25,7 @@ using gwot::Index;
 
 // Test hooks of libgwot/src/batched.cpp (not part of the public API): the lane-wise exp of the
 // batched kernel and the per-problem loop's division-free relative-change tests.
-namespace gwot::detail {
-void batched_lane_exp(const double* x, double* y, Index count);
-void batched_lane_exp(const float* x, float* y, Index count);
-int batched_tolerance_test(double num, double den, double tol);
-int batched_tolerance_test(float num, float den, float tol);
-}  // namespace gwot::detail
+#include "batched_test_hooks.hpp"
 
 namespace {
 

@@ -5,6 +5,7 @@
 // W problems. Which lanes an operation updates is a bit mask (one AVX-512 k-register), so a
 // masked-off lane keeps its values exactly (no arithmetic blend, no 0 * inf).
 #include "gwot/batched.hpp"
+#include "batched_test_hooks.hpp"
 
 #include <omp.h>
 
@@ -660,7 +661,7 @@ struct FlopModel {
 }  // namespace
 
 namespace detail {
-// Test hooks (declared by the tests, not part of the public API): the lane-wise exp the
+// Test hooks (batched_test_hooks.hpp, not part of the public API): the lane-wise exp the
 // batched kernel uses, applied to x[0..count).
 template <class S>
 static void lane_exp_impl(const S* x, S* y, Index count) {
@@ -675,9 +676,7 @@ static void lane_exp_impl(const S* x, S* y, Index count) {
 }
 void batched_lane_exp(const double* x, double* y, Index count) { lane_exp_impl(x, y, count); }
 void batched_lane_exp(const float* x, float* y, Index count) { lane_exp_impl(x, y, count); }
-// The relative-change tests of the per-problem loop for one (num, den, tol): bit 0 set when
-// num / (den + 1e-10) > tol (the inner loop goes on), bit 1 when it is <= tol (the outer loop
-// has converged).
+// The relative-change tests of the per-problem loop (bits as batched_test_hooks.hpp says).
 template <class S>
 static int tolerance_test_impl(S num, S den, S tol) {
   using V = typename SimdTypes<S>::V;
