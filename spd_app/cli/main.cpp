@@ -193,7 +193,6 @@ AppConfig build_finetune_config(const FinetuneArgs& args) {
 int finetune_command(const FinetuneArgs& args) {
   if (!args.resume) {
     const AppConfig config = build_finetune_config(args);
-    check_pretrained_run(config);  // fail before any work
     const std::string kind = config.finetune.from.empty() ? "qmix" : "finetune";
     const fs::path dir = args.run_dir.empty() ? default_run_dir(config, kind) : fs::path(args.run_dir);
     check_new_run_dir(dir);

@@ -340,11 +340,15 @@ PlotReport plot_runs(const PlotRequest& request) {
       throw UsageError("'" + target.string() + "' exists; use --force to replace it or --out to write elsewhere");
   }
 
-  std::vector<Series> series;
-  std::vector<fs::path> paths;
+  // One legend entry per ungrouped run and per group (at its first run), in argument order.
+  struct Entry {
+    std::string name;
+    fs::path path;         // the run (ungrouped) or the label
+    std::vector<Series> runs;  // one for an ungrouped run; the group's members otherwise
+    bool group = false;
+  };
+  std::vector<Entry> entries;
   std::map<std::string, int> seen;
-  // Groups in order of first appearance: label -> (index into series of its mean, members).
-  std::vector<std::pair<std::string, std::vector<Series>>> groups;
   bool any_points = false;
   for (const fs::path& arg : request.runs) {
     const RunArgument a = parse_run_argument(arg.string());
@@ -354,29 +358,25 @@ PlotReport plot_runs(const PlotRequest& request) {
     any_points = any_points || !s.x.empty();
     if (a.label.empty()) {
       ++seen[s.name];
-      series.push_back(std::move(s));
-      paths.push_back(a.dir);
+      entries.push_back(Entry{s.name, a.dir, {std::move(s)}, false});
       continue;
     }
-    auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& e) { return e.first == a.label; });
-    if (g == groups.end()) {
-      groups.emplace_back(a.label, std::vector<Series>{});
-      g = groups.end() - 1;
-      series.push_back(Series{"\x01" + a.label, {}, {}});  // placeholder, filled below
-      paths.push_back(a.label);
-    }
-    g->second.push_back(std::move(s));
+    auto g = std::find_if(entries.begin(), entries.end(), [&](const Entry& e) { return e.group && e.name == a.label; });
+    if (g == entries.end()) g = entries.insert(entries.end(), Entry{a.label, a.label, {}, true});
+    g->runs.push_back(std::move(s));
   }
   if (!any_points) throw UsageError("plot: no run has a row with both " + request.x + " and " + request.y);
-  for (Series& s : series) {
-    if (s.name.empty() || s.name[0] != '\x01') continue;
-    const std::string label = s.name.substr(1);
-    const auto& members = std::find_if(groups.begin(), groups.end(), [&](const auto& e) { return e.first == label; })->second;
-    s = mean_series(members, members.size() == 1 ? label : label + " (mean of " + std::to_string(members.size()) + ")");
+  std::vector<Series> series;
+  for (Entry& e : entries) {
+    if (!e.group) {
+      // Runs named alike (runs/a/seed1, runs/b/seed1) are labelled by path so the legend tells them apart.
+      if (seen[e.name] > 1) e.runs.front().name = e.path.string();
+      series.push_back(std::move(e.runs.front()));
+    } else {
+      const std::size_t n = e.runs.size();
+      series.push_back(mean_series(e.runs, n == 1 ? e.name : e.name + " (mean of " + std::to_string(n) + ")"));
+    }
   }
-  // Runs named alike (runs/a/seed1, runs/b/seed1) are labelled by path so the legend tells them apart.
-  for (std::size_t i = 0; i < series.size(); ++i)
-    if (seen.count(series[i].name) && seen[series[i].name] > 1) series[i].name = paths[i].string();
 
   PlotStyle style;
   style.title = request.title;

@@ -43,40 +43,28 @@ int run_render(const RenderRequest& request) {
   const std::uint64_t seed = request.seed.value_or(run.config.run.seed);
   const std::string episodes = std::to_string(request.episodes) + " greedy episode" + (request.episodes == 1 ? "" : "s");
 
-  std::string svg;
-  if (run.config.env.name == "football") {
-    const std::string what = run.algorithm + ", map style " + std::to_string(run.config.football.map_style) + ", " +
-                             episodes;
-    if (request.skill) {
-      const auto tracks = record_football_episodes(run.config.football, run.policies, *request.skill, request.episodes, seed);
-      svg = render_football_svg(tracks, name + ": skill " + std::to_string(*request.skill) + " (" + what + ", seed " +
-                                            std::to_string(seed) + ")");
-    } else {
-      std::vector<std::vector<FootballTrack>> tracks;
-      std::vector<std::string> titles;
-      for (int z = 0; z < skills; ++z) {
-        tracks.push_back(record_football_episodes(run.config.football, run.policies, z, request.episodes, seed));
-        titles.push_back("skill " + std::to_string(z));
-      }
-      svg = render_football_grid_svg(tracks, titles,
-                                     name + ": " + std::to_string(skills) + " skills (" + what + " each, seed " +
-                                         std::to_string(seed) + ")");
-    }
-  } else if (request.skill) {
-    const auto tracks = record_skill_episodes(run.config.mpe, run.policies, *request.skill, request.episodes, seed);
-    svg = render_skill_svg(tracks, name + ": skill " + std::to_string(*request.skill) + " (" + run.algorithm + ", " +
-                                       episodes + ", seed " + std::to_string(seed) + ")");
-  } else {
-    std::vector<std::vector<EpisodeTrack>> tracks;
+  // One skill or the grid, the same way for every environment: record(z) gives a skill's
+  // episodes, one(tracks, title) and grid(all, titles, title) draw them.
+  auto draw = [&](const std::string& what, auto record, auto one, auto grid) {
+    const std::string tail = ", seed " + std::to_string(seed) + ")";
+    if (request.skill)
+      return one(record(*request.skill), name + ": skill " + std::to_string(*request.skill) + " (" + what + tail);
+    std::vector<decltype(record(0))> tracks;
     std::vector<std::string> titles;
     for (int z = 0; z < skills; ++z) {
-      tracks.push_back(record_skill_episodes(run.config.mpe, run.policies, z, request.episodes, seed));
+      tracks.push_back(record(z));
       titles.push_back("skill " + std::to_string(z));
     }
-    svg = render_skill_grid_svg(tracks, titles,
-                                name + ": " + std::to_string(skills) + " skills (" + run.algorithm + ", " + episodes +
-                                    " each, seed " + std::to_string(seed) + ")");
-  }
+    return grid(tracks, titles, name + ": " + std::to_string(skills) + " skills (" + what + " each" + tail);
+  };
+  const std::string svg =
+      run.config.env.name == "football"
+          ? draw(run.algorithm + ", map style " + std::to_string(run.config.football.map_style) + ", " + episodes,
+                 [&](int z) { return record_football_episodes(run.config.football, run.policies, z, request.episodes, seed); },
+                 render_football_svg, render_football_grid_svg)
+          : draw(run.algorithm + ", " + episodes,
+                 [&](int z) { return record_skill_episodes(run.config.mpe, run.policies, z, request.episodes, seed); },
+                 render_skill_svg, render_skill_grid_svg);
   if (out.has_parent_path()) fs::create_directories(out.parent_path());
   write_file_atomic(out, svg);
   std::cout << "wrote " << out.string() << "\n";

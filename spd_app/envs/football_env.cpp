@@ -8,7 +8,6 @@
 #include "envs/football_env.hpp"
 
 #include <algorithm>
-#include <sstream>
 #include <stdexcept>
 
 namespace spd::envs {
@@ -314,18 +313,10 @@ void FootballEnv::synergy_positions(std::span<const float> obs, std::span<float>
   out[7] = obs[1] + obs[25];
 }
 
-std::string FootballEnv::rng_state() const {
-  std::ostringstream s;
-  s << rng_;
-  return s.str();
-}
+std::string FootballEnv::rng_state() const { return generator_text(rng_); }
 
 void FootballEnv::set_rng_state(const std::string& state) {
-  std::istringstream s(state);
-  std::mt19937_64 r;
-  s >> r;
-  if (s.fail()) throw std::invalid_argument("FootballEnv::set_rng_state: not a std::mt19937_64 state");
-  rng_ = r;
+  rng_ = parse_generator_text(state, "FootballEnv::set_rng_state");
 }
 
 std::unique_ptr<MultiAgentEnv> make_football(const FootballConfig& config, std::uint64_t seed) {

@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
 namespace spd::envs {
@@ -341,24 +340,10 @@ void MpeTagEnv::synergy_positions(std::span<const float> observations, std::span
   }
 }
 
-std::string MpeTagEnv::rng_state() const {
-  std::ostringstream os;
-  os << rng_;
-  return os.str();
-}
+std::string MpeTagEnv::rng_state() const { return generator_text(rng_); }
 
 void MpeTagEnv::set_rng_state(const std::string& state) {
-  std::istringstream is(state);
-  std::mt19937_64 restored;
-  is >> restored;
-  if (is.fail()) {
-    throw std::invalid_argument("MpeTagEnv::set_rng_state: not a std::mt19937_64 state");
-  }
-  is >> std::ws;
-  if (!is.eof()) {
-    throw std::invalid_argument("MpeTagEnv::set_rng_state: trailing text after the generator state");
-  }
-  rng_ = restored;
+  rng_ = parse_generator_text(state, "MpeTagEnv::set_rng_state");
 }
 
 std::unique_ptr<MultiAgentEnv> make_mpe_tag(const MpeTagConfig& config, std::uint64_t seed) {

@@ -5,6 +5,7 @@
 
 #include <sstream>
 
+#include "tiny_qmix.hpp"
 #include "toy_env.hpp"
 #include "url/finetuner.hpp"
 
@@ -12,13 +13,7 @@ using namespace spd;
 
 namespace {
 marl::QmixConfig tiny_qmix() {
-  marl::QmixConfig c;
-  c.rnn_hidden_dim = 8;
-  c.mixing_embed_dim = 4;
-  c.hypernet_embed = 8;
-  c.batch_size = 2;
-  c.buffer_size = 20;
-  c.target_update_interval = 5;
+  marl::QmixConfig c = test::tiny_qmix();
   c.epsilon_anneal_time = 100;
   return c;
 }

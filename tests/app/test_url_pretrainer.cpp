@@ -5,21 +5,13 @@
 #include <sstream>
 
 #include "envs/mpe_tag.hpp"
+#include "tiny_qmix.hpp"
 #include "url/pretrainer.hpp"
 
 using namespace spd;
 
 namespace {
-marl::QmixConfig tiny_qmix() {
-  marl::QmixConfig c;
-  c.rnn_hidden_dim = 8;
-  c.mixing_embed_dim = 4;
-  c.hypernet_embed = 8;
-  c.batch_size = 2;
-  c.buffer_size = 20;
-  c.target_update_interval = 5;
-  return c;
-}
+using test::tiny_qmix;
 url::UrlConfig tiny_url(url::Algorithm a) {
   url::UrlConfig u;
   u.algorithm = a;
