@@ -189,6 +189,7 @@ TEST_CASE("PGD reproduces POT's iteration: Sinkhorn on 2 L(x)T from a cold start
   o.tol = 0;
   o.warm_start_duals = false;
   o.sinkhorn.method = gwot::SinkhornMethod::Kernel;
+  o.sinkhorn.check_every = 10;  // POT's inner stopping test (gwot's inner default checks every iteration)
   const auto r = gwot::entropic_gromov_wasserstein(C1, C2, p, q, eps, o);
   // Reference: the loop of POT's entropic_gromov_wasserstein with the brute-force tensor.
   Matrix<double> T = p * q.transpose();
@@ -465,4 +466,45 @@ TEST_CASE("low-rank structure matrices (point clouds) give the dense products") 
   CHECK(g.value == doctest::Approx((Lg.array() * g.plan.array()).sum()).epsilon(1e-9));
   const auto e = gwot::entropic_gromov_wasserstein(C1, C2, p, q, 0.01, entropic_options(EntropicSolver::PGD, 50));
   CHECK(marginal_gap(e.plan, p, q) < 1e-8);
+}
+
+TEST_CASE("low-rank asymmetric structure matrices: factored products equal the 4-index sums (square, KL)") {
+  // C = X Y^T with positive X, Y: asymmetric, rank 3, large enough (n >= 32) to be factored.
+  // Both parts of the asymmetric objective use the factors of C and of C^T, and the KL loss
+  // factors h1(C1) = C1 only; each PGD iteration must equal the brute-force one.
+  const int n = 48, m = 40;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0.1, 1.0);
+  auto low_rank = [&](int k) {
+    Matrix<double> X(k, 3), Y(k, 3);
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; j < 3; ++j) {
+        X(i, j) = U(rng);
+        Y(i, j) = U(rng);
+      }
+    const Matrix<double> C = X * Y.transpose();
+    return Matrix<double>(C / C.maxCoeff());
+  };
+  const Matrix<double> C1 = low_rank(n), C2 = low_rank(m);
+  const auto p = uniform(n), q = uniform(m);
+  const double eps = 0.05;
+  for (auto loss : {GWLoss::Square, GWLoss::KL}) {
+    CAPTURE(int(loss));
+    auto o = entropic_options(EntropicSolver::PGD, 4, loss);
+    o.tol = 0;
+    o.warm_start_duals = false;
+    o.sinkhorn.method = gwot::SinkhornMethod::Kernel;
+    o.sinkhorn.check_every = 10;
+    const auto r = gwot::entropic_gromov_wasserstein(C1, C2, p, q, eps, o);
+    Matrix<double> T = p * q.transpose();
+    gwot::SinkhornOptions so;
+    so.method = gwot::SinkhornMethod::Kernel;
+    for (int it = 0; it < 4; ++it) {
+      const Matrix<double> grad = brute_tensor(C1, C2, T, loss) +
+                                  brute_tensor(C1.transpose(), C2.transpose(), T, loss);
+      T = gwot::sinkhorn(p, q, grad, eps, so).plan;
+    }
+    CHECK(max_abs_diff(r.plan, T) < 1e-12);
+    CHECK(r.value == doctest::Approx(brute_gw(C1, C2, r.plan, loss)).epsilon(1e-10));
+  }
 }

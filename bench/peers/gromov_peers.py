@@ -66,7 +66,7 @@ def main():
             C1, C2, p, q, "square_loss", args.epsilon, max_iter=args.outer, tol=0.0), args.reps)
         t_par, T_par = best_time(lambda: gwot.entropic_gromov_wasserstein(
             C1, C2, p, q, "square_loss", args.epsilon, max_iter=args.outer, tol=0.0, warmstart=False,
-            method="sinkhorn", numItermax=1000, stopThr=1e-9), args.reps)
+            method="sinkhorn", numItermax=1000, stopThr=1e-9, inner_check_every=10), args.reps)
         t_def, T_def = best_time(lambda: gwot.entropic_gromov_wasserstein(
             C1, C2, p, q, "square_loss", args.epsilon, max_iter=args.outer, tol=0.0, warmstart=True), args.reps)
         v_pot = ot.gromov.gwloss(*ot.gromov.init_matrix(C1, C2, p, q, "square_loss"), T_pot)

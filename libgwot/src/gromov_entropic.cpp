@@ -6,6 +6,7 @@
 
 #include "gromov_objective.hpp"
 #include "sinkhorn_internal.hpp"
+#include "sinkhorn_kernels.hpp"
 #include "validate.hpp"
 
 namespace gwot {
@@ -18,9 +19,13 @@ GromovResult<S> entropic_loop(const char* fn, const detail::GWObjective<S>& obj,
   const std::size_t np = obj.parts.size();
   const S eps = S(epsilon);
   Matrix<S> T = G0.size() ? Matrix<S>(G0) : Matrix<S>(in.p * in.q.transpose() / S(in.mass));
-  Matrix<S> T_prev, cost, tmp;
+  // Three n x m buffers in the loop (each new one costs its page faults, which dominate at
+  // n ~ 1000 on a virtual machine): the plan T, the previous plan (which becomes the next
+  // kernel scratch once the stopping test has read it; the Sinkhorn forms the plan in place
+  // of the kernel), and the cost, which holds the product L (x) T first (in place).
+  Matrix<S> T_prev, cost, tmp, H1;
   detail::SinkhornWorkspace<S> ws;
-  std::vector<Matrix<S>> H(np);
+  ws.transport_cost = false;
   SinkhornOptions so = opt.sinkhorn;
   so.compute_plan = true;  // the projection's plan is the next iterate
   Vector<S> warm;
@@ -32,21 +37,27 @@ GromovResult<S> entropic_loop(const char* fn, const detail::GWObjective<S>& obj,
   long long inner = 0;
   int inner_failures = 0;
   for (int cpt = 0; cpt < opt.max_iter; ++cpt) {
-    for (std::size_t s = 0; s < np; ++s) obj.parts[s].product(T, H[s], tmp);
-    if (opt.record_history && cpt > 0 && (cpt - 1) % opt.check_every == 0) res.history.push_back(obj.value(T, H[0]));
-    obj.gradient(H, cost);
+    obj.parts[0].product(T, cost, tmp);
+    if (np > 1) obj.parts[1].product(T, H1, tmp);
+    if (opt.record_history && cpt > 0 && (cpt - 1) % opt.check_every == 0) res.history.push_back(obj.value(T, cost));
+    obj.gradient_in_place(cost, np > 1 ? &H1 : nullptr);
     // The inner method is chosen on the gradient's range: for PPA the kernel is
     // exp(-grad / eps) (.) T_k, whose small entries come from T_k and are harmless.
+    const auto ext = detail::finite_extremes<S>(cost);
     if (opt.sinkhorn.method == SinkhornMethod::Auto) {
-      const double range = double(cost.maxCoeff() - cost.minCoeff()) / epsilon;
+      const double range = (ext.max - ext.min) / epsilon;
       so.method = range <= kernel_limit ? SinkhornMethod::Kernel : SinkhornMethod::Log;
     }
+    ws.known_min = ext.min;
+    ws.known_max = ext.max;
     if (opt.solver == EntropicSolver::PPA) {
-      // cost - eps log T_k; zero entries of T_k stay zero (+inf cost).
+      // cost - eps log T_k; zero entries of T_k stay zero (+inf cost). The extremes change.
       cost.array() -= eps * (T.array() > S(0)).select(T.array().log(), ninf_log);
+      ws.known_min = INFINITY;
+      ws.known_max = -INFINITY;
     }
-    // The previous plan's storage becomes the output buffer of this projection.
-    ws.plan.swap(T_prev);
+    // The previous plan's storage becomes this projection's kernel scratch.
+    ws.K.swap(T_prev);
     auto r = detail::sinkhorn_unchecked<S>(in.p.data(), in.q.data(), in.mass, cost, eps, so,
                                            warm.size() ? &warm : nullptr, &ws);
     inner += r.iterations;
@@ -82,8 +93,8 @@ GromovResult<S> entropic_loop(const char* fn, const detail::GWObjective<S>& obj,
       }
     }
   }
-  obj.parts[0].product(T, H[0], tmp);
-  res.gw_part = obj.gw_term(T, H[0]);
+  obj.parts[0].product(T, cost, tmp);
+  res.gw_part = obj.gw_term(T, cost);
   res.linear_part = obj.linear_term(T);
   res.value = obj.M.size() ? (1.0 - obj.alpha) * res.linear_part + obj.alpha * res.gw_part : res.gw_part;
   if (opt.record_history) res.history.push_back(res.value);

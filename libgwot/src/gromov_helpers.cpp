@@ -2,8 +2,10 @@
 // and gradients (see gwot/gromov.hpp and gromov_objective.hpp).
 #include <cmath>
 #include <random>
+#include <type_traits>
 
 #include <Eigen/QR>
+#include <Eigen/SVD>
 #include <string>
 
 #include "gromov_objective.hpp"
@@ -63,7 +65,6 @@ namespace detail {
 template <class S>
 void GWPart<S>::product(const Matrix<S>& T, Matrix<S>& out, Matrix<S>& tmp) const {
   const Index nn = n(), mm = m();
-  tmp.resize(nn, mm);
   out.resize(nn, mm);
   if (!sparse) {
     if (low_rank1 && low_rank2) {
@@ -82,6 +83,7 @@ void GWPart<S>::product(const Matrix<S>& T, Matrix<S>& out, Matrix<S>& tmp) cons
     }
     return;
   }
+  tmp.resize(nn, mm);
   // tmp = T * S2T, row by row: tmp(i, :) = sum_l T(i, l) S2T(l, :).
   const int threads = nn * mm >= (1 << 14) ? omp_get_max_threads() : 1;
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -153,18 +155,59 @@ void GWObjective<S>::gradient(const std::vector<Matrix<S>>& H, Matrix<S>& grad) 
 }
 
 template <class S>
+void GWObjective<S>::gradient_in_place(Matrix<S>& G, const Matrix<S>* H1) const {
+  Vector<S> c1 = Vector<S>::Zero(n), c2 = Vector<S>::Zero(m);
+  for (std::size_t s = 0; s < parts.size(); ++s) {
+    const S w = S(alpha * parts[s].weight);
+    c1 += w * parts[s].c1;
+    c2 += w * parts[s].c2;
+  }
+  const S w0 = S(alpha * parts[0].weight);
+  const S w1 = parts.size() > 1 ? S(alpha * parts[1].weight) : S(0);
+  const bool has_lin = lin.size() != 0;
+  for (Index i = 0; i < n; ++i) {
+    auto g = G.row(i).array();
+    g = (c1[i] + c2.transpose().array()) - w0 * g;
+    if (H1) g -= w1 * H1->row(i).array();
+    if (has_lin) g += lin.row(i).array();
+  }
+}
+
+// (A o A) x, or (A o A)^T x when transposed, without forming A o A.
+template <class S>
+static Vector<S> square_times(const MatrixCRef<S>& A, const Vector<S>& x, bool transposed) {
+  Vector<S> out;
+  if (!transposed) {
+    out.resize(A.rows());
+    for (Index i = 0; i < A.rows(); ++i) out[i] = (A.row(i).array().square() * x.transpose().array()).sum();
+  } else {
+    out = Vector<S>::Zero(A.cols());
+    for (Index i = 0; i < A.rows(); ++i)
+      if (x[i] != S(0)) out.array() += x[i] * A.row(i).transpose().array().square();
+  }
+  return out;
+}
+
+template <class S>
+Vector<S> GWPart<S>::f1_times(const Vector<S>& r) const {
+  if (sparse) return SF1 * r;
+  if (sq1) return square_times(*sq1, r, sq_transposed);
+  return F1 * r;
+}
+
+template <class S>
+Vector<S> GWPart<S>::f2_times(const Vector<S>& c) const {
+  if (sparse) return SF2 * c;
+  if (sq2) return square_times(*sq2, c, sq_transposed);
+  return F2 * c;
+}
+
+template <class S>
 double GWObjective<S>::gw_term(const Matrix<S>& T, const Matrix<S>& H0) const {
   const auto& P = parts[0];
   const Vector<S> r = T.rowwise().sum();
   const Vector<S> c = T.colwise().sum().transpose();
-  Vector<S> f1r, f2c;
-  if (P.sparse) {
-    f1r = P.SF1 * r;
-    f2c = P.SF2 * c;
-  } else {
-    f1r = P.F1 * r;
-    f2c = P.F2 * c;
-  }
+  const Vector<S> f1r = P.f1_times(r), f2c = P.f2_times(c);
   const double cc = r.template cast<double>().dot(f1r.template cast<double>()) +
                     c.template cast<double>().dot(f2c.template cast<double>());
   return cc - (H0.template cast<double>().array() * T.template cast<double>().array()).sum();
@@ -275,56 +318,121 @@ static bool sparse_symmetric(const SparseMatrix<S>& C) {
   return true;
 }
 
-// H = U V^T exactly (relative Frobenius residual below 1e-12 in double, 1e-6 in float) with
-// at most n / 8 columns, found by a randomized range finder with a fixed seed; false when H
-// is not of low rank (the dense products are used then).
-template <class S>
-static bool low_rank_factor(const Matrix<S>& H, Matrix<S>& U, Matrix<S>& V) {
-  const Index n = H.rows();
+// ||A - U V^T||_F^2, a block of rows at a time (no n x m temporary).
+template <class MA>
+static double residual2(const MA& A, const Matrix<double>& U, const Matrix<double>& V) {
+  const Index n = A.rows(), blk = 64;
+  double s = 0;
+  Matrix<double> R;
+  for (Index i = 0; i < n; i += blk) {
+    const Index c = std::min(blk, n - i);
+    R.noalias() = U.middleRows(i, c) * V.transpose();
+    R -= A.middleRows(i, c);
+    s += R.squaredNorm();
+  }
+  return s;
+}
+
+/// H = U V^T exactly (relative Frobenius residual below tol), or ok = false.
+struct LowRankFactor {
+  bool ok = false;
+  Matrix<double> U, V;
+};
+
+// A randomized range finder with a fixed seed and at most n / 8 columns, truncated to the
+// numerical rank; ok = false when A is not of low rank (the dense products are used then).
+template <class MA>
+static LowRankFactor low_rank_factor(const MA& A, double tol) {
+  LowRankFactor f;
+  const Index n = A.rows();
   const Index k = std::min<Index>(24, n / 8);
-  // The test holds a double copy of H and of the residual: skip it for very large matrices.
-  if (k < 4 || n > 8192) return false;
-  const Matrix<double> A = H.template cast<double>();
+  if (k < 4 || n > 8192 || A.cols() != n) return f;
   std::mt19937 rng(12345);
   std::normal_distribution<double> N(0.0, 1.0);
-  Matrix<double> Omega(A.cols(), k);
+  Matrix<double> Omega(n, k);
   for (Index i = 0; i < Omega.rows(); ++i)
     for (Index j = 0; j < k; ++j) Omega(i, j) = N(rng);
   const Matrix<double> Y = A * Omega;
   Eigen::HouseholderQR<Matrix<double>> qr(Y);
   const Matrix<double> Q = qr.householderQ() * Matrix<double>::Identity(n, k);
   const Matrix<double> B = Q.transpose() * A;  // k x n
-  const double norm = A.norm();
-  const double resid = (A - Q * B).norm();
-  const double tol = sizeof(S) >= 8 ? 1e-12 : 1e-6;
-  if (!(resid <= tol * norm)) return false;
-  U = Q.template cast<S>();
-  V = B.transpose().template cast<S>();
-  return true;
+  const double norm2 = A.squaredNorm(), tol2 = tol * tol * norm2;
+  // The range finder's k columns overshoot the rank (squared distances in R^d: d + 2), and
+  // every product costs O(n m k): keep only the directions of B = W diag(sigma) P^T whose
+  // discarded tail stays far below the tolerance; the residual test decides.
+  Eigen::JacobiSVD<Matrix<double>> svd(B.transpose(), Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const auto& sig = svd.singularValues();
+  Index r = sig.size();
+  double tail2 = 0;
+  while (r > 1 && tail2 + sig[r - 1] * sig[r - 1] <= 1e-2 * tol2) {
+    tail2 += sig[r - 1] * sig[r - 1];
+    --r;
+  }
+  f.U = Q * (svd.matrixV().leftCols(r) * sig.head(r).asDiagonal());
+  f.V = svd.matrixU().leftCols(r);
+  if (residual2(A, f.U, f.V) <= tol2) {
+    f.ok = true;
+  } else if (r < k && residual2(A, Q, B.transpose()) <= tol2) {
+    f.U = Q;
+    f.V = B.transpose();
+    f.ok = true;
+  }
+  return f;
 }
 
 template <class S>
-static GWPart<S> dense_part(const MatrixCRef<S>& C1, const MatrixCRef<S>& C2, const Vector<S>& p,
-                            const Vector<S>& q, GWLoss loss, bool transposed) {
-  GWPart<S> P;
-  const Matrix<S> A = transposed ? Matrix<S>(C1.transpose()) : Matrix<S>(C1);
-  const Matrix<S> B = transposed ? Matrix<S>(C2.transpose()) : Matrix<S>(C2);
-  const S tiny = S(1e-15);
-  if (loss == GWLoss::Square) {
-    P.F1 = A.array().square().matrix();
-    P.F2 = B.array().square().matrix();
-    P.H1 = A;
-    P.H2T = S(2) * B.transpose();
+static LowRankFactor factor_structure(const MatrixCRef<S>& C) {
+  const double tol = sizeof(S) >= 8 ? 1e-12 : 1e-6;
+  if constexpr (std::is_same_v<S, double>) {
+    return low_rank_factor(C, tol);
   } else {
+    return low_rank_factor(Matrix<double>(C.template cast<double>()), tol);
+  }
+}
+
+// One part of the decomposition. f1 / f2: the factors of C1 and C2 (shared by both parts of
+// an asymmetric problem): C = U V^T gives C^T = V U^T.
+template <class S>
+static GWPart<S> dense_part(const MatrixCRef<S>& C1, const MatrixCRef<S>& C2, const Vector<S>& p,
+                            const Vector<S>& q, GWLoss loss, bool transposed, const LowRankFactor& f1,
+                            const LowRankFactor& f2) {
+  GWPart<S> P;
+  const S tiny = S(1e-15);
+  auto plain = [&](const MatrixCRef<S>& C) { return transposed ? Matrix<S>(C.transpose()) : Matrix<S>(C); };
+  // h1(C1) = C1 for both losses.
+  P.low_rank1 = f1.ok;
+  if (f1.ok) {
+    P.U1 = (transposed ? f1.V : f1.U).template cast<S>();
+    P.V1 = (transposed ? f1.U : f1.V).template cast<S>();
+  } else {
+    P.H1 = plain(C1);
+  }
+  if (loss == GWLoss::Square) {
+    P.sq1 = &C1;
+    P.sq2 = &C2;
+    P.sq_transposed = transposed;
+    // h2(C2)^T = 2 C2^T.
+    P.low_rank2 = f2.ok;
+    if (f2.ok) {
+      P.U2 = (S(2) * (transposed ? f2.U : f2.V).template cast<S>()).eval();
+      P.V2 = (transposed ? f2.V : f2.U).template cast<S>();
+    } else {
+      P.H2T = S(2) * plain(C2).transpose();
+    }
+  } else {
+    const Matrix<S> A = plain(C1), B = plain(C2);
     P.F1 = (A.array() * (A.array() + tiny).log() - A.array()).matrix();
     P.F2 = B;
-    P.H1 = A;
     P.H2T = (B.array() + tiny).log().matrix().transpose();
+    const LowRankFactor f = factor_structure<S>(P.H2T);
+    P.low_rank2 = f.ok;
+    if (f.ok) {
+      P.U2 = f.U.template cast<S>();
+      P.V2 = f.V.template cast<S>();
+    }
   }
-  P.c1 = P.F1 * p;
-  P.c2 = P.F2 * q;
-  P.low_rank1 = low_rank_factor(P.H1, P.U1, P.V1);
-  P.low_rank2 = low_rank_factor(P.H2T, P.U2, P.V2);
+  P.c1 = P.f1_times(p);
+  P.c2 = P.f2_times(q);
   return P;
 }
 
@@ -357,8 +465,13 @@ GWObjective<S> make_objective(const GWInputs<S>& in, GWLoss loss, Symmetry symme
     symmetric = in.C1 ? dense_symmetric(*in.C1) && dense_symmetric(*in.C2)
                       : sparse_symmetric(*in.S1) && sparse_symmetric(*in.S2);
   const int nparts = symmetric ? 1 : 2;
+  LowRankFactor f1, f2;
+  if (in.C1) {
+    f1 = factor_structure<S>(*in.C1);
+    if (loss == GWLoss::Square) f2 = factor_structure<S>(*in.C2);
+  }
   for (int s = 0; s < nparts; ++s) {
-    obj.parts.push_back(in.C1 ? dense_part(*in.C1, *in.C2, in.p, in.q, loss, s == 1)
+    obj.parts.push_back(in.C1 ? dense_part(*in.C1, *in.C2, in.p, in.q, loss, s == 1, f1, f2)
                               : sparse_part(*in.S1, *in.S2, in.p, in.q, s == 1));
     obj.parts.back().weight = symmetric ? 2.0 : 1.0;
   }

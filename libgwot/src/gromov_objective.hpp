@@ -17,8 +17,15 @@ template <class S>
 struct GWPart {
   Vector<S> c1, c2;
   bool sparse = false;
-  Matrix<S> H1, H2T;           // dense: h1(C1) (n x n), h2(C2)^T (m x m)
-  Matrix<S> F1, F2;            // dense: f1(C1), f2(C2) (exact value for any marginals)
+  // Dense h1(C1) (n x n) and h2(C2)^T (m x m); stored only when not factored below.
+  Matrix<S> H1, H2T;
+  // Dense f1(C1), f2(C2) (the constant term, exact for any marginals). The square loss keeps
+  // none: f = C^2 entrywise is read from the caller's matrices (sq1, sq2; transposed for the
+  // second part of an asymmetric problem), so no n x n copy is made.
+  Matrix<S> F1, F2;
+  const MatrixCRef<S>* sq1 = nullptr;
+  const MatrixCRef<S>* sq2 = nullptr;
+  bool sq_transposed = false;
   SparseMatrix<S> S1, S2T;     // sparse: the same, CSR
   SparseMatrix<S> SF1, SF2;
   // Exact low-rank factors when h1(C1) or h2(C2)^T has small rank r (squared distances of
@@ -29,6 +36,10 @@ struct GWPart {
 
   Index n() const { return c1.size(); }
   Index m() const { return c2.size(); }
+
+  /// f1(C1) r and f2(C2) c.
+  Vector<S> f1_times(const Vector<S>& r) const;
+  Vector<S> f2_times(const Vector<S>& c) const;
 
   /// out = H1 T H2T (tmp: n x m scratch).
   void product(const Matrix<S>& T, Matrix<S>& out, Matrix<S>& tmp) const;
@@ -46,6 +57,9 @@ struct GWObjective {
 
   /// grad = lin + alpha * sum_s w_s (constC_s - H_s), H_s = product_s(T).
   void gradient(const std::vector<Matrix<S>>& H, Matrix<S>& grad) const;
+  /// The same in place: G holds H_0 on entry and the gradient on return; H1 is H_1 for an
+  /// asymmetric objective (else null). Saves an n x m buffer (and its page faults).
+  void gradient_in_place(Matrix<S>& G, const Matrix<S>* H1) const;
   /// GW(T) = sum L(C1_ik, C2_jl) T_ij T_kl given H_0 = product_0(T), exact for any T: the
   /// constant part uses T's own marginals r, c (r . f1(C1) r + c . f2(C2) c), so a plan whose
   /// marginals are off (an unconverged inner Sinkhorn) still gets its true value, never the

@@ -297,14 +297,14 @@ SinkhornResult<S> sinkhorn_unchecked(const S* a, const S* b, double sa, MatrixCR
   // Extremes over the finite entries: internal callers (proximal GW) pass +inf for pairs
   // whose kernel is exactly zero.
   double mmin = INFINITY, mmax = -INFINITY;
-  for (Index i = 0; i < n; ++i)
-    for (Index j = 0; j < m; ++j) {
-      const double x = double(M(i, j));
-      if (std::isfinite(x)) {
-        mmin = std::min(mmin, x);
-        mmax = std::max(mmax, x);
-      }
-    }
+  if (workspace && workspace->known_min <= workspace->known_max) {
+    mmin = workspace->known_min;
+    mmax = workspace->known_max;
+  } else {
+    const auto x = detail::finite_extremes(M);
+    mmin = x.min;
+    mmax = x.max;
+  }
   if (!(mmin <= mmax)) mmin = mmax = 0;
   Problem<S> P{a, b, M, n, m, sa, mmin, mmax, opt, choose_threads<S>(opt, n, m)};
   const double range = (mmax - mmin) / double(reg);
@@ -356,14 +356,23 @@ SinkhornResult<S> sinkhorn_unchecked(const S* a, const S* b, double sa, MatrixCR
   // A kernel-mode run that ended in kernel mode has K in hand: the plan is diag(u) K diag(v),
   // products only (the log-potential formula costs one exp per entry).
   const bool from_kernel = method == SinkhornMethod::Kernel && st.u.size() == n && K.rows() == n;
-  if (from_kernel && plan_out && !workspace) {
-    *plan_out = std::move(K);  // scaled in place
-    K.resize(0, 0);
+  if (from_kernel && plan_out) {
+    // The plan is K scaled in place; a workspace gets its old plan storage back as the next
+    // kernel scratch, so a caller iterating keeps two n x m buffers, not three.
+    if (workspace) {
+      plan_out->swap(K);
+    } else {
+      *plan_out = std::move(K);
+      K.resize(0, 0);
+    }
+  } else if (plan_out && workspace && plan_out->size() != n * m && K.size() == n * m) {
+    plan_out->swap(K);  // log mode: the kernel scratch is free, reuse its pages for the plan
   }
+  const bool with_cost = !workspace || workspace->transport_cost;
   const detail::PlanSummary sum =
-      from_kernel ? detail::form_plan_kernel(M, from_kernel && plan_out && !workspace ? *plan_out : K, st.u, st.v,
-                                             res.log_u, res.log_v, plan_out, P.threads)
-                  : detail::form_plan(M, reg, res.log_u, res.log_v, plan_out, P.threads);
+      from_kernel ? detail::form_plan_kernel(M, plan_out ? *plan_out : K, st.u, st.v, res.log_u, res.log_v,
+                                             plan_out, P.threads, with_cost)
+                  : detail::form_plan(M, reg, res.log_u, res.log_v, plan_out, P.threads, with_cost);
   res.transport_cost = sum.transport_cost;
   // sum T log T = sum_i r_i log_u_i + sum_j c_j log_v_j - <T, M> / reg, zero-mass rows skipped.
   res.objective = double(reg) * sum.potential_term;

@@ -2,6 +2,8 @@
 // validation, and +inf entries of M allowed (they mean a zero kernel entry).
 #pragma once
 
+#include <cmath>
+
 #include "gwot/sinkhorn.hpp"
 
 namespace gwot::detail {
@@ -12,6 +14,11 @@ template <class S>
 struct SinkhornWorkspace {
   Matrix<S> K;     ///< kernel-mode scratch
   Matrix<S> plan;  ///< when the workspace is given, the plan is written here (not in the result)
+  /// false: the caller does not read the result's transport_cost (NaN then), which saves a
+  /// pass over M.
+  bool transport_cost = true;
+  /// The finite extremes of M when the caller has them (else min > max: computed here).
+  double known_min = INFINITY, known_max = -INFINITY;
 };
 
 /// a, b: histograms of sizes M.rows(), M.cols(), already validated, total mass sa.

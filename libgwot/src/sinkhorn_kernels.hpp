@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "gwot/sinkhorn.hpp"
@@ -74,18 +75,61 @@ double marginal_error(const X& x, const B& b, MarginalNorm norm) {
   return e;
 }
 
-/// K = exp(-(M - mmin) / reg). Entries below the smallest normal number are set to exactly 0:
-/// Eigen's vectorised exp clamps its argument (exp(-1000) gives 1e-308, not 0), which would
-/// silently replace an underflowed row by a uniform one instead of reporting the failure.
+/// x <- exp(x) in place, with every result below the smallest normal number set to exactly 0
+/// (equivalently: every argument below log(min normal)). Exact zeros matter: a subnormal or
+/// clamped tiny value would silently replace an underflowed row by a uniform one instead of
+/// reporting the failure, and +inf costs must give zero mass. The exp is Eigen's vectorised
+/// one; the flush is a separate loop because Eigen 3.4 evaluates `select` one coefficient at a
+/// time, which would call the scalar libm exp for every entry (about 3x slower).
+template <class Arr>
+void exp_flush_underflow(Arr&& x) {
+  using S = typename std::decay_t<Arr>::Scalar;
+  x = x.exp();
+  const S tiny = std::numeric_limits<S>::min();
+  const Index n = x.size();
+  for (Index j = 0; j < n; ++j) {
+    const S v = x.coeff(j);
+    x.coeffRef(j) = v < tiny ? S(0) : v;
+  }
+}
+
+/// The smallest and largest finite entries of M (+inf entries, which internal callers use for
+/// a zero kernel entry, and NaN are skipped); min > max when there is none. Vectorised per
+/// row; a row whose extremes are not finite is scanned entry by entry.
+struct FiniteExtremes {
+  double min = INFINITY, max = -INFINITY;
+};
+template <class S>
+FiniteExtremes finite_extremes(const MatrixCRef<S>& M) {
+  FiniteExtremes x;
+  for (Index i = 0; i < M.rows(); ++i) {
+    const auto row = M.row(i);
+    const double lo = double(row.minCoeff()), hi = double(row.maxCoeff());
+    if (std::isfinite(lo) && std::isfinite(hi)) {
+      x.min = std::min(x.min, lo);
+      x.max = std::max(x.max, hi);
+      continue;
+    }
+    for (Index j = 0; j < M.cols(); ++j) {
+      const double v = double(row[j]);
+      if (std::isfinite(v)) {
+        x.min = std::min(x.min, v);
+        x.max = std::max(x.max, v);
+      }
+    }
+  }
+  return x;
+}
+
+/// K = exp(-(M - mmin) / reg), underflowed entries exactly 0 (see exp_flush_underflow).
 template <class S>
 void compute_kernel(const MatrixCRef<S>& M, S reg, S mmin, Matrix<S>& K, int threads) {
   const S scale = S(-1) / reg;
-  const S lo = std::log(std::numeric_limits<S>::min());
   for_row_blocks(M.rows(), threads, [&](Index b, Index e, int) {
     for (Index i = b; i < e; ++i) {
       auto Ki = K.row(i).array();
       Ki = (M.row(i).array() - mmin) * scale;
-      Ki = (Ki < lo).select(S(0), Ki.exp());
+      exp_flush_underflow(Ki);
     }
   });
 }
@@ -209,7 +253,7 @@ struct PlanSummary {
 /// empty row) and returns the plan's summary; the single loop behind both plan builders.
 template <class S, class RowFn>
 PlanSummary summarise_plan(const MatrixCRef<S>& M, const Vector<S>& lu, const Vector<S>& lv, Matrix<S>* plan,
-                           int threads, RowFn&& row) {
+                           int threads, bool with_cost, RowFn&& row) {
   const Index n = M.rows(), m = M.cols();
   ColumnAccumulator<S> acc(m, threads);
   LogRowScratch<S> scratch(m, threads);
@@ -224,7 +268,7 @@ PlanSummary summarise_plan(const MatrixCRef<S>& M, const Vector<S>& lu, const Ve
       const double r = double(t.sum());
       if (r > 0) {
         rt += r * double(lu[i]);
-        c += double((t * M.row(i).transpose().array()).sum());
+        if (with_cost) c += double((t * M.row(i).transpose().array()).sum());
         loc.array() += t;
       }
       if (plan) plan->row(i) = t.matrix().transpose();
@@ -235,8 +279,9 @@ PlanSummary summarise_plan(const MatrixCRef<S>& M, const Vector<S>& lu, const Ve
   Vector<S> colsum;
   acc.sum_into(colsum);
   PlanSummary s;
+  if (!with_cost) s.transport_cost = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t t = 0; t < cost.size(); ++t) {
-    s.transport_cost += cost[t];
+    if (with_cost) s.transport_cost += cost[t];
     s.potential_term += rowterm[t];
   }
   for (Index j = 0; j < m; ++j)
@@ -247,20 +292,19 @@ PlanSummary summarise_plan(const MatrixCRef<S>& M, const Vector<S>& lu, const Ve
 /// Forms T = exp(lu_i + lv_j - M_ij / reg) (into *plan when not null) and its summary.
 template <class S>
 PlanSummary form_plan(const MatrixCRef<S>& M, S reg, const Vector<S>& lu, const Vector<S>& lv,
-                      Matrix<S>* plan, int threads) {
+                      Matrix<S>* plan, int threads, bool with_cost = true) {
   const S inv_reg = S(1) / reg;
   const S ninf = -std::numeric_limits<S>::infinity();
-  const S lo = std::log(std::numeric_limits<S>::min());
   if (plan) plan->resize(M.rows(), M.cols());
-  return summarise_plan(M, lu, lv, plan, threads, [&](Index i, auto& t) {
+  return summarise_plan(M, lu, lv, plan, threads, with_cost, [&](Index i, auto& t) {
     if (lu[i] == ninf) {
       t.setZero();
       return;
     }
     t = lu[i] + lv.array() - M.row(i).transpose().array() * inv_reg;
-    // Exact zeros where the true entry underflows (Eigen's exp clamps its argument), so +inf
-    // costs give exactly zero mass and a proximal step keeps the support.
-    t = (t < lo).select(S(0), t.exp());
+    // Exact zeros where the true entry underflows, so +inf costs give exactly zero mass and a
+    // proximal step keeps the support.
+    exp_flush_underflow(t);
   });
 }
 
@@ -268,9 +312,10 @@ PlanSummary form_plan(const MatrixCRef<S>& M, S reg, const Vector<S>& lu, const 
 /// each row is read into the scratch before it is written).
 template <class S>
 PlanSummary form_plan_kernel(const MatrixCRef<S>& M, const Matrix<S>& K, const Vector<S>& u, const Vector<S>& v,
-                             const Vector<S>& lu, const Vector<S>& lv, Matrix<S>* plan, int threads) {
+                             const Vector<S>& lu, const Vector<S>& lv, Matrix<S>* plan, int threads,
+                             bool with_cost = true) {
   if (plan && plan != &K) plan->resize(M.rows(), M.cols());
-  return summarise_plan(M, lu, lv, plan, threads,
+  return summarise_plan(M, lu, lv, plan, threads, with_cost,
                         [&](Index i, auto& t) { t = u[i] * K.row(i).transpose().array() * v.array(); });
 }
 

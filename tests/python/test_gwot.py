@@ -276,6 +276,28 @@ def test_entropic_gw_matches_pot(seed, eps):
     assert abs(v2 - ot.gromov.entropic_gromov_wasserstein2(C1, C2, p, q, "square_loss", eps)) < 1e-6
 
 
+def test_entropic_inner_check_every_reproduces_pot_iterates():
+    # 40-point clouds: the structure matrices are factored (low rank); with POT's inner
+    # stopping test (every 10) and a cold start, the plan is POT's to rounding.
+    rng = np.random.default_rng(43)
+    x1, x2 = rng.standard_normal((40, 2)), rng.standard_normal((36, 3))
+    C1, C2 = ot.dist(x1, x1), ot.dist(x2, x2)
+    C1, C2 = C1 / C1.max(), C2 / C2.max()
+    p, q = ot.unif(40), ot.unif(36)
+    Gp = ot.gromov.entropic_gromov_wasserstein(C1, C2, p, q, "square_loss", 1e-2, max_iter=5, tol=0.0)
+    G = gwot.entropic_gromov_wasserstein(C1, C2, p, q, "square_loss", 1e-2, max_iter=5, tol=0.0,
+                                         method="sinkhorn", inner_check_every=10, warn=False)
+    np.testing.assert_allclose(G, Gp, rtol=0, atol=1e-15)
+    # the default inner test (every iteration) stops earlier, at the same tolerance
+    _, l1 = gwot.entropic_gromov_wasserstein(C1, C2, p, q, "square_loss", 1e-2, max_iter=5,
+                                             tol=0.0, log=True, warn=False)
+    _, l10 = gwot.entropic_gromov_wasserstein(C1, C2, p, q, "square_loss", 1e-2, max_iter=5,
+                                              tol=0.0, log=True, warn=False, inner_check_every=10)
+    assert l1["inner_iterations"] <= l10["inner_iterations"]
+    with pytest.raises(ValueError):
+        gwot.entropic_gromov_wasserstein(C1, C2, p, q, epsilon=1e-2, inner_check_every=0)
+
+
 def test_entropic_ppa_fused_and_warmstart():
     C1, C2, p, q = structures(42, 10, 13)
     G, log = gwot.entropic_gromov_wasserstein(C1, C2, p, q, epsilon=1e-2, solver="PPA",

@@ -83,6 +83,12 @@ struct GromovOptions {
 enum class EntropicSolver { PGD, PPA };
 
 struct EntropicGromovOptions {
+  static SinkhornOptions inner_sinkhorn_defaults() {
+    SinkhornOptions o;
+    o.check_every = 1;
+    return o;
+  }
+
   GWLoss loss = GWLoss::Square;
   Symmetry symmetry = Symmetry::Auto;
   EntropicSolver solver = EntropicSolver::PGD;
@@ -95,10 +101,12 @@ struct EntropicGromovOptions {
   /// ||T - T_prev||_1 / ||T_prev||_1 < relative_l1_tol, checked every iteration (0 = off); the
   /// result's final_error then holds that relative change.
   double relative_l1_tol = 0.0;
-  /// Inner Sinkhorn solver. Defaults are POT's (1000 iterations, tol 1e-9, checked every 10);
-  /// for PPA, POT and Xu et al. suggest inner max_iter = 1. method Auto picks the log domain
-  /// when epsilon is small against the cost range.
-  SinkhornOptions sinkhorn = {};
+  /// Inner Sinkhorn solver: POT's 1000 iterations and tol 1e-9, but the stopping rule is
+  /// checked every iteration (POT: every 10), because the fused iteration computes the column
+  /// sums it needs anyway; set sinkhorn.check_every = 10 to reproduce POT's inner iteration
+  /// counts exactly. For PPA, POT and Xu et al. suggest inner max_iter = 1. method Auto picks
+  /// the log domain when epsilon is small against the cost range.
+  SinkhornOptions sinkhorn = inner_sinkhorn_defaults();
   /// Keep the Sinkhorn dual (log-scalings) from one outer iteration to the next (POT
   /// warmstart; the GWL code always does this for PPA). Changes the inner iterates only, not
   /// the fixed points.

@@ -14,8 +14,8 @@ _CG_KWARGS = ("numItermax", "stopThr", "stopThr2", "numItermaxEmd", "verbose", "
               "mass_tol", "warm_start_emd")
 # kwargs of the entropic solvers: POT >= 0.9 passes them to the inner Sinkhorn (numItermax,
 # stopThr, method); check_every, relative_l1_tol, warn and mass_tol are gwot's.
-_ENTROPIC_KWARGS = ("numItermax", "stopThr", "method", "check_every", "relative_l1_tol",
-                    "warn", "mass_tol")
+_ENTROPIC_KWARGS = ("numItermax", "stopThr", "method", "check_every", "inner_check_every",
+                    "relative_l1_tol", "warn", "mass_tol")
 
 
 def _loss(loss_fun):
@@ -188,6 +188,8 @@ def _entropic(func, M, C1, C2, p, q, loss_fun, epsilon, symmetric, alpha, G0, ma
     sk.tol = float(kwargs.get("stopThr", sk.tol))
     if "method" in kwargs:
         sk.method = _sinkhorn_method(kwargs["method"])
+    if "inner_check_every" in kwargs:
+        sk.check_every = int(kwargs["inner_check_every"])
     opt.sinkhorn = sk
     if "check_every" in kwargs:
         opt.check_every = int(kwargs["check_every"])
