@@ -29,4 +29,7 @@ if(TARGET spd_envs)
   # Football environment steps/s (docs/football.md, "Throughput").
   add_executable(football_steps football_steps.cpp)
   target_link_libraries(football_steps PRIVATE spd_envs gwot_build_flags)
+  # Goal rate of random and scripted play per map style (a difficulty probe).
+  add_executable(football_policies football_policies.cpp)
+  target_link_libraries(football_policies PRIVATE spd_envs gwot_build_flags)
 endif()
