@@ -73,31 +73,9 @@ for task in $tasks; do
   "$app" plot $args --y train_win_rate --title "football $name: win rate of the exploring training episodes (mean of 3 seeds)" \
     --out "$res/train_win_rate_$name.svg" --force
 done
-{
-  echo "| task | start | greedy win rate, last test (mean ± std, 3 seeds) | greedy win rate, mean of the last 5 tests | training win rate, whole run (exploring) | greedy test return, last test | selected skills |"
-  echo "|---|---|---|---|---|---|---|"
-  for task in $tasks; do
-    name=${task%%:*}
-    for init in spd diayn wurl scratch; do
-      for seed in 1 2 3; do
-        awk -F, -v run="${name}_${init}_s$seed" '
-          NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "test_win_rate") w = i; if ($i == "skill") k = i;
-                                                 if ($i == "train_win_rate") tw = i; if ($i == "test_return_mean") r = i }
-                    next }
-          $w != "" { n++; v[n] = $w; ret = $r; if (k && $k != "") skill = $k }
-          $tw != "" { nt++; st += $tw }
-          END { s = 0; m = (n < 5 ? n : 5); for (i = n - m + 1; i <= n; i++) s += v[i];
-                printf "%s %s %s %s %s %s\n", run, v[n], s / m, (nt ? st / nt : 0), ret,
-                       (skill == "" || skill == -1 ? "-" : skill) }' "$out/${name}_${init}_s$seed/metrics.csv"
-      done | awk -v task="$name" -v init="$init" '
-        function ms(a, n,   i, m, q) { m = 0; for (i = 1; i <= n; i++) m += a[i]; m /= n;
-                                        q = 0; for (i = 1; i <= n; i++) q += (a[i] - m) ^ 2;
-                                        return sprintf("%.3f ± %.3f", m, sqrt(q / n)) }
-        { n++; f[n] = $2; l[n] = $3; t[n] = $4; r[n] = $5; sk = sk (n > 1 ? ", " : "") $6 }
-        END { printf "| %s | %s | %s | %s | %s | %s | %s |\n", task, init, ms(f, n), ms(l, n), ms(t, n), ms(r, n), sk }'
-    done
-  done
-} > "$res/fig3_table.md"
+task_names=""
+for task in $tasks; do task_names="$task_names ${task%%:*}"; done
+scripts/experiments/finetune_summary.sh "$out" "$task_names" "spd diayn wurl scratch" "1 2 3" > "$res/fig3_table.md"
 for algo in spd diayn wurl; do
   "$app" render "$out/pre_$algo" --grid --episodes 2 --out "$res/skills_$algo.svg" --force
   if command -v rsvg-convert >/dev/null 2>&1; then rsvg-convert -w 1400 "$res/skills_$algo.svg" -o "$res/skills_$algo.png"; fi

@@ -1,0 +1,48 @@
+#!/bin/sh
+# Longer fine-tuning on one downstream task (pc_ok: map style 3, half court, random start,
+# possession changes do not end the episode; the task where random play scores most often,
+# docs/football.md): SPD-initialised QMIX against QMIX from scratch, 3 seeds, plus one run that
+# loads only the SPD agents (no mixer, no Adam state) to tell which part of the initialisation
+# matters. Uses the SPD pretraining run of spd_football_fig3.sh (OUT_DIR/pre_spd).
+# Budget: T steps per run (default 1.5M; the paper: 4M), a selection phase of 20 % of it (the
+# reference: 1M of 4M), epsilon over the reference's 100k steps; GRU 64, batch 32; greedy tests
+# of 32 episodes every 25k steps. Two runs at a time, one thread each, each resumable.
+#   scripts/experiments/spd_football_long.sh [BUILD_DIR] [OUT_DIR] [T] [RESULTS_DIR]
+set -eu
+cd "$(dirname "$0")/../.."
+build="${1:-build/release}"
+out="${2:-runs/spd_football}"
+t="${3:-1500000}"
+res="${4:-docs/results/spd_football}"
+app="$build/spd_app/spd_app"
+[ -x "$app" ] || { echo "spd_football_long.sh: $app not found; run scripts/build.sh first" >&2; exit 2; }
+[ -f "$out/pre_spd/config.toml" ] || { echo "spd_football_long.sh: $out/pre_spd missing; run spd_football_fig3.sh first" >&2; exit 2; }
+mkdir -p "$res"
+common="--env football --map-style 3 run.t_max=$t finetune.judge_t=$((t / 5)) run.test_interval=25000 \
+run.test_nepisode=32 run.threads=1 qmix.rnn_hidden_dim=64 qmix.batch_size=32"
+: > "$out/long15_jobs.txt"
+for seed in 1 2 3; do
+  echo "long15_pc_ok_spd_s$seed $seed --from $out/pre_spd" >> "$out/long15_jobs.txt"
+  echo "long15_pc_ok_scratch_s$seed $seed" >> "$out/long15_jobs.txt"
+done
+echo "long15_pc_ok_spdagent_s1 1 --from $out/pre_spd finetune.load_mixer=false finetune.load_optim=false" >> "$out/long15_jobs.txt"
+# shellcheck disable=SC2086
+xargs -P 2 -L 1 sh -c 'n=$0 s=$1; shift; exec scripts/experiments/finetune_one.sh "'"$app"'" "'"$out"'" "$n" "$s" "$@" '"$common" \
+  < "$out/long15_jobs.txt"
+
+args=""
+for init in spd scratch; do
+  for seed in 1 2 3; do args="$args $init:$out/long15_pc_ok_${init}_s$seed"; done
+done
+args="$args spd_agents_only:$out/long15_pc_ok_spdagent_s1"
+for y in test_win_rate:"greedy win rate" train_win_rate:"win rate of the exploring training episodes"; do
+  # shellcheck disable=SC2086
+  "$app" plot $args --y "${y%%:*}" --title "football pc_ok, $t steps: ${y#*:} (mean of 3 seeds; agents-only: 1 seed)" \
+    --out "$res/long15_${y%%:*}.svg" --force
+done
+{
+  scripts/experiments/finetune_summary.sh "$out" long15_pc_ok "spd scratch" "1 2 3"
+  scripts/experiments/finetune_summary.sh "$out" long15_pc_ok spdagent 1 | tail -n 1
+} > "$res/long15_table.md"
+for name in $(cut -d' ' -f1 "$out/long15_jobs.txt"); do cp "$out/$name/metrics.csv" "$res/$name.csv"; done
+echo "results in $res"
