@@ -22,11 +22,19 @@ PretrainingRun load_pretraining_run(const fs::path& dir) {
   } catch (const UsageError& e) {
     throw UsageError("run '" + dir.string() + "': " + e.what());
   }
-  run.algorithm = format_value(find_key("url.algorithm")->get(run.config));
   if (!fs::is_directory(dir / "models", ec))
     throw UsageError("run '" + dir.string() +
-                     "': no models/ directory (not a pretraining run, or none has reached its first checkpoint)");
-  run.policies = url::load_skill_policies(dir, make_env(run.config, 0)->spec(), run.config.qmix, run.config.url.skills);
+                     "': no models/ directory (not a pretraining or fine-tuning run, or none has reached its first "
+                     "checkpoint)");
+  const envs::EnvSpec spec = make_env(run.config, 0)->spec();
+  run.finetuned = fs::is_regular_file(url::finetuned_model_path(dir), ec);
+  if (run.finetuned) {
+    run.algorithm = "fine-tuned";
+    run.policies = url::load_finetuned_policy(dir, spec, run.config.qmix);
+  } else {
+    run.algorithm = format_value(find_key("url.algorithm")->get(run.config));
+    run.policies = url::load_skill_policies(dir, spec, run.config.qmix, run.config.url.skills);
+  }
   return run;
 }
 
@@ -73,6 +81,9 @@ int run_evaluate(const EvaluateRequest& request) {
       throw UsageError("--dsp-samples " + std::to_string(request.options.dsp.samples) + " exceeds the " +
                        std::to_string(steps) + " steps per skill of --episodes " +
                        std::to_string(request.options.episodes) + " in run '" + text + "'");
+    if (run.finetuned)
+      throw UsageError("run '" + text + "' is a fine-tuning run (one team); evaluate compares the skills of "
+                       "pretraining runs");
     if (run.config.url.skills < 2)
       throw UsageError("run '" + text + "' has url.skills = " + std::to_string(run.config.url.skills) +
                        "; DSR and d_sp compare at least 2 skills");

@@ -16,8 +16,10 @@ struct PretrainingRun {
   std::filesystem::path dir;
   AppConfig config;              // from the run's config.toml
   std::string algorithm;         // url.algorithm as its word (spd, diayn, wurl)
-  url::SkillPolicies policies;   // url.skills agents from models/
+  url::SkillPolicies policies;   // url.skills agents from models/ (one for a fine-tuning run)
+  bool finetuned = false;        // a `spd_app finetune` run: models/policy.params, its one team
 };
+// Loads a pretraining run's skills, or the team of a fine-tuning run (models/policy.params).
 // Throws UsageError when dir is not a run directory (no config.toml) or has no models/ yet, and
 // std::runtime_error when a model file is missing or does not fit the configuration.
 PretrainingRun load_pretraining_run(const std::filesystem::path& dir);

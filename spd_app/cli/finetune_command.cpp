@@ -11,12 +11,15 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/atomic_file.hpp"
 #include "cli/env_factory.hpp"
 #include "cli/errors.hpp"
 #include "cli/progress.hpp"
 #include "cli/run_dir.hpp"
 #include "cli/run_loop.hpp"
 #include "cli/text_format.hpp"
+#include "nn/optim.hpp"
+#include "url/evaluate.hpp"
 #include "url/finetuner.hpp"
 
 namespace spd::cli {
@@ -199,6 +202,18 @@ int run_finetune(const AppConfig& config, const fs::path& run_dir, bool resume) 
   FinetuneLoop st;
   st.last_test.assign(std::size_t(K), kNaN);
 
+  // The team the run stands for now (chosen, or best-scored while selecting), for render and
+  // for starting other runs from it; rewritten with every checkpoint.
+  auto save_models = [&] {
+    fs::create_directories(dir.path() / "models");
+    marl::QmixLearner& team = ft.learner(ft.leader());
+    std::ostringstream params, whole;
+    nn::save_parameters(params, team.agent().parameters());
+    team.save(whole);
+    write_file_atomic(url::finetuned_model_path(dir.path()), params.str());
+    write_file_atomic(dir.path() / "models" / "policy.learner", whole.str());
+  };
+
   bool restored = false;
   if (resume) {
     long long step = 0;
@@ -212,6 +227,11 @@ int run_finetune(const AppConfig& config, const fs::path& run_dir, bool resume) 
       if (ft.t_env() >= config.run.t_max) {
         dir.log().log("the run already reached run.t_max = " + std::to_string(config.run.t_max) +
                       "; extend it with run.t_max=<more>");
+        std::error_code ec;  // runs from before models/ was written get it from their last checkpoint
+        if (!fs::exists(url::finetuned_model_path(dir.path()), ec)) {
+          save_models();
+          dir.log().log("wrote " + (dir.path() / "models").string() + " from the last checkpoint");
+        }
         return 0;
       }
     }
@@ -240,6 +260,7 @@ int run_finetune(const AppConfig& config, const fs::path& run_dir, bool resume) 
     std::ostringstream bin;
     ft.save(bin);
     dir.checkpoints().save(ft.t_env(), {{"finetuner.bin", bin.str()}, {"loop.json", loop_json(st)}});
+    save_models();
   };
   const double t_start = wall_seconds(), elapsed0 = st.elapsed_s;
   const long long step0 = ft.t_env();
@@ -326,7 +347,7 @@ int run_finetune(const AppConfig& config, const fs::path& run_dir, bool resume) 
     save_checkpoint(elapsed());
     progress.finish();
     dir.log().log("done: " + std::to_string(ft.t_env()) + " steps, " + std::to_string(ft.episodes()) + " episodes in " +
-                  format_eta(elapsed()) + "; results in " + dir.path().string());
+                  format_eta(elapsed()) + "; results in " + dir.path().string() + ", the team in models/");
   }
   return status;
 }

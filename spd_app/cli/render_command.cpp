@@ -1,4 +1,5 @@
-// The `render` command: a pretraining run's skills drawn from fresh greedy episodes.
+// The `render` command: a pretraining run's skills, or a fine-tuning run's team, drawn from
+// fresh greedy episodes.
 #include <iostream>
 
 #include "cli/atomic_file.hpp"
@@ -37,6 +38,9 @@ int run_render(const RenderRequest& request) {
 
   const PretrainingRun run = load_pretraining_run(request.run);
   const int skills = static_cast<int>(run.policies.agents.size());
+  if (run.finetuned && request.skill.value_or(0) != 0)
+    throw UsageError("--skill " + std::to_string(*request.skill) + ": '" + request.run.string() +
+                     "' is a fine-tuning run; it has one team (--skill 0 or --grid)");
   if (request.skill && (*request.skill < 0 || *request.skill >= skills))
     throw UsageError("--skill " + std::to_string(*request.skill) + ": the run has skills 0 to " +
                      std::to_string(skills - 1));
@@ -47,6 +51,7 @@ int run_render(const RenderRequest& request) {
   // episodes, one(tracks, title) and grid(all, titles, title) draw them.
   auto draw = [&](const std::string& what, auto record, auto one, auto grid) {
     const std::string tail = ", seed " + std::to_string(seed) + ")";
+    if (run.finetuned) return one(record(0), name + ": the fine-tuned team (" + what + tail);
     if (request.skill)
       return one(record(*request.skill), name + ": skill " + std::to_string(*request.skill) + " (" + what + tail);
     std::vector<decltype(record(0))> tracks;

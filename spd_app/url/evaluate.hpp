@@ -28,6 +28,10 @@ namespace spd::url {
 
 // <run_dir>/models/skill_<z>.params: nn::save_parameters of skill z's agent parameters.
 std::filesystem::path skill_model_path(const std::filesystem::path& run_dir, int skill);
+// Where `spd_app finetune` keeps the team it trains (the chosen skill, or the best-scored one
+// while selecting), written with every checkpoint: models/policy.params (agent parameters) and
+// models/policy.learner (agent, mixer, targets, optimiser).
+std::filesystem::path finetuned_model_path(const std::filesystem::path& run_dir);
 
 struct SkillPolicies {
   envs::EnvSpec spec;
@@ -47,6 +51,9 @@ EnvFactory mpe_env_factory(const envs::MpeTagConfig& mpe);
 // whose parameters do not match those shapes.
 SkillPolicies load_skill_policies(const std::filesystem::path& run_dir, const envs::EnvSpec& spec,
                                   const marl::QmixConfig& qmix, int skills);
+// One agent, from a fine-tuning run's finetuned_model_path (same errors).
+SkillPolicies load_finetuned_policy(const std::filesystem::path& run_dir, const envs::EnvSpec& spec,
+                                    const marl::QmixConfig& qmix);
 inline SkillPolicies load_skill_policies(const std::filesystem::path& run_dir, const envs::MpeTagConfig& mpe,
                                          const marl::QmixConfig& qmix, int skills) {
   return load_skill_policies(run_dir, mpe_env_factory(mpe)(0)->spec(), qmix, skills);

@@ -47,6 +47,28 @@ TEST_CASE("cli: finetune selects among pretrained skills, or fine-tunes one, or 
   CHECK(has(slurp(ft / "log.txt"), "resumed from checkpoint step_800"));
   CHECK(has(slurp(ft / "metrics.csv"), "\n1000,"));
 
+  // The team is kept in models/ with every checkpoint; a finished run without it (from before
+  // models/ was written) gets the same bytes back from its last checkpoint.
+  const fs::path params = ft / "models" / "policy.params";
+  REQUIRE(fs::exists(params));
+  CHECK(fs::exists(ft / "models" / "policy.learner"));
+  const std::string written = slurp(params);
+  fs::remove_all(ft / "models");
+  REQUIRE(run_exe("finetune --resume --run-dir " + ft.string() + " run.t_max=1000", &err) == 0);
+  CHECK(has(slurp(ft / "log.txt"), "from the last checkpoint"));
+  CHECK(slurp(params) == written);
+  for (int z = 0; z < 3; ++z)  // trained since it was loaded
+    CHECK(written != slurp(pre / "models" / ("skill_" + std::to_string(z) + ".params")));
+
+  // render draws the fine-tuned team; evaluate, which compares skills, refuses it.
+  const fs::path svg = tmp.path / "team.svg";
+  REQUIRE(run_exe("render " + ft.string() + " --grid --episodes 1 --out " + svg.string(), &err) == 0);
+  CHECK(has(slurp(svg), "the fine-tuned team"));
+  CHECK(run_exe("render " + ft.string() + " --skill 1 --out " + (tmp.path / "x.svg").string(), &err) == 2);
+  CHECK(has(err, "one team"));
+  CHECK(run_exe("evaluate " + ft.string(), &err) == 2);
+  CHECK(has(err, "fine-tuning run"));
+
   const fs::path one = tmp.path / "one";
   REQUIRE(run_exe("finetune --from " + pre.string() + " --skill 1 --run-dir " + one.string() + " run.t_max=200" +
                       common,
