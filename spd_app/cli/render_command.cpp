@@ -51,7 +51,7 @@ int run_render(const RenderRequest& request) {
   // episodes, one(tracks, title) and grid(all, titles, title) draw them.
   auto draw = [&](const std::string& what, auto record, auto one, auto grid) {
     const std::string tail = ", seed " + std::to_string(seed) + ")";
-    if (run.finetuned) return one(record(0), name + ": the fine-tuned team (" + what + tail);
+    if (run.finetuned) return one(record(0), name + ": fine-tuned team (" + what + tail);
     if (request.skill)
       return one(record(*request.skill), name + ": skill " + std::to_string(*request.skill) + " (" + what + tail);
     std::vector<decltype(record(0))> tracks;
@@ -62,12 +62,13 @@ int run_render(const RenderRequest& request) {
     }
     return grid(tracks, titles, name + ": " + std::to_string(skills) + " skills (" + what + " each" + tail);
   };
+  const std::string algorithm = run.finetuned ? std::string() : run.algorithm + ", ";
   const std::string svg =
       run.config.env.name == "football"
-          ? draw(run.algorithm + ", map style " + std::to_string(run.config.football.map_style) + ", " + episodes,
+          ? draw(algorithm + "map style " + std::to_string(run.config.football.map_style) + ", " + episodes,
                  [&](int z) { return record_football_episodes(run.config.football, run.policies, z, request.episodes, seed); },
                  render_football_svg, render_football_grid_svg)
-          : draw(run.algorithm + ", " + episodes,
+          : draw(algorithm + episodes,
                  [&](int z) { return record_skill_episodes(run.config.mpe, run.policies, z, request.episodes, seed); },
                  render_skill_svg, render_skill_grid_svg);
   if (out.has_parent_path()) fs::create_directories(out.parent_path());

@@ -63,7 +63,7 @@ TEST_CASE("cli: finetune selects among pretrained skills, or fine-tunes one, or 
   // render draws the fine-tuned team; evaluate, which compares skills, refuses it.
   const fs::path svg = tmp.path / "team.svg";
   REQUIRE(run_exe("render " + ft.string() + " --grid --episodes 1 --out " + svg.string(), &err) == 0);
-  CHECK(has(slurp(svg), "the fine-tuned team"));
+  CHECK(has(slurp(svg), "fine-tuned team (1 greedy episode"));
   CHECK(run_exe("render " + ft.string() + " --skill 1 --out " + (tmp.path / "x.svg").string(), &err) == 2);
   CHECK(has(err, "one team"));
   CHECK(run_exe("evaluate " + ft.string(), &err) == 2);
