@@ -1,12 +1,13 @@
 #!/bin/sh
-# Markdown rows, one per fine-tuning run OUT/<NAME>/metrics.csv: the selected skill, the first
-# greedy test with a win rate of at least 0.5, the last test's win rate and the mean of the last
-# 5, and over the last LAST steps (default 300000) the win rate of the exploring training
-# episodes (wins / episodes) and their mean length (steps / episodes between the first and last row of that span).
+# Markdown rows, one per fine-tuning run OUT/<NAME>/metrics.csv: the selected skill; the first
+# step where the greedy win rate averaged over 4 consecutive tests reaches 0.5 (one good test is
+# often a fluke); the last test's win rate and the mean of the last 5; and over the last LAST
+# steps (default 300000) the win rate of the exploring training episodes (wins / episodes) and
+# their mean length (steps / episodes between the first and last row of that span).
 #   finetune_runs_table.sh OUT "NAME ..." [LAST]
 set -eu
 out=$1; names=$2; last=${3:-300000}
-echo "| run | selected skill | first greedy test with win rate >= 0.5 (step) | greedy win rate, last test | greedy win rate, mean of the last 5 tests | training win rate, last $last steps | mean training episode length, last $last steps |"
+echo "| run | selected skill | first step with a greedy win rate >= 0.5 over 4 consecutive tests | greedy win rate, last test | greedy win rate, mean of the last 5 tests | training win rate, last $last steps | mean training episode length, last $last steps |"
 echo "|---|---|---|---|---|---|---|"
 for name in $names; do
   awk -F, -v run="$name" -v last="$last" '
@@ -15,7 +16,10 @@ for name in $names; do
       if ($c["skill"] != "") skill = $c["skill"] }
     END {
       first = "never"; nt = 0
-      for (i = 1; i <= n; i++) if (te[i] != "") { nt++; w[nt] = te[i]; if (first == "never" && te[i] >= 0.5) first = step[i] }
+      for (i = 1; i <= n; i++) if (te[i] != "") {
+        nt++; w[nt] = te[i]
+        if (first == "never" && nt >= 4 && (w[nt] + w[nt - 1] + w[nt - 2] + w[nt - 3]) / 4 >= 0.5) first = step[i]
+      }
       m = (nt < 5 ? nt : 5); s = 0; for (i = nt - m + 1; i <= nt; i++) s += w[i]
       t0 = step[n] - last; j = n; while (j > 1 && step[j - 1] >= t0) j--
       sw = 0; sn = 0; for (i = j + 1; i <= n; i++) if (tw[i] != "") { sw += tw[i] * (ep[i] - ep[i - 1]); sn += ep[i] - ep[i - 1] }
