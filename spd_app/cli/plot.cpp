@@ -17,6 +17,7 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <vector>
 
 #include "cli/atomic_file.hpp"
 #include "cli/errors.hpp"
@@ -293,6 +294,18 @@ int run_program(const std::vector<std::string>& args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// Runs of one group log on the same schedule but a row lands a few steps after its boundary
+// (an episode ends there), so their last points differ by a few steps: within a tenth of a
+// run's median spacing of its ends, a point counts as the end rather than past it. Without
+// this the group's last point is the mean of whichever run logged last, alone.
+double end_slack(const Series& r) {
+  if (r.x.size() < 2) return 0.0;
+  std::vector<double> gaps;
+  for (std::size_t i = 1; i < r.x.size(); ++i) gaps.push_back(r.x[i] - r.x[i - 1]);
+  std::nth_element(gaps.begin(), gaps.begin() + std::ptrdiff_t(gaps.size() / 2), gaps.end());
+  return 0.1 * gaps[gaps.size() / 2];
+}
+
 }  // namespace
 
 Series mean_series(const std::vector<Series>& runs, const std::string& name) {
@@ -302,14 +315,19 @@ Series mean_series(const std::vector<Series>& runs, const std::string& name) {
   for (const Series& r : runs)
     if (!grid || r.x.size() > grid->x.size()) grid = &r;
   if (!grid) return out;
+  std::vector<double> slack;
+  for (const Series& r : runs) slack.push_back(end_slack(r));
   for (const double x : grid->x) {
     double sum = 0.0;
     int n = 0;
-    for (const Series& r : runs) {
-      if (r.x.empty() || x < r.x.front() || x > r.x.back()) continue;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const Series& r = runs[k];
+      if (r.x.empty() || x < r.x.front() - slack[k] || x > r.x.back() + slack[k]) continue;
       const auto hi = std::lower_bound(r.x.begin(), r.x.end(), x);
       const std::size_t j = static_cast<std::size_t>(hi - r.x.begin());
-      if (r.x[j] == x || j == 0) {
+      if (j == r.x.size()) {
+        sum += r.y.back();
+      } else if (r.x[j] == x || j == 0) {
         sum += r.y[j];
       } else {
         const double t = (x - r.x[j - 1]) / (r.x[j] - r.x[j - 1]);

@@ -227,6 +227,14 @@ TEST_CASE("cli: LABEL:RUN groups runs into one curve, their mean") {
   CHECK(m.y[2] == doctest::Approx((20 + 30) / 2.0));  // b at 200: 25 + 10 * 50 / 100 = 30
   CHECK(m.y[3] == doctest::Approx(30));            // b ends at 250: only a
   CHECK(mean_series({}, "none").x.empty());
+  // Ends a few steps apart (rows land just after their boundary) are the same end: the last
+  // point averages both runs, b's last value held, instead of a alone.
+  const Series c{"c", {0, 100, 200, 303}, {0, 10, 20, 40}};
+  const Series d{"d", {0, 100, 200, 300}, {0, 10, 20, 20}};
+  const Series e = mean_series({c, d}, "mean");
+  REQUIRE(e.x.size() == 4);
+  CHECK(e.x[3] == 303);
+  CHECK(e.y[3] == doctest::Approx(30));  // (40 + 20) / 2
 
   TempDir tmp;
   write_run(tmp.path / "s1", {{0, 0}, {100, 10}});
