@@ -53,6 +53,9 @@ done
   scripts/experiments/finetune_summary.sh "$out" long15_pc_ok "spdagent untrained" 1 | tail -n 2
   echo
   scripts/experiments/finetune_runs_table.sh "$out" "$(cut -d' ' -f1 "$out/long15_jobs.txt" | sort | tr '\n' ' ')"
+  echo
+  scripts/experiments/finetune_win_marks.sh "$out" "$(cut -d' ' -f1 "$out/long15_jobs.txt" | sort | tr '\n' ' ')" \
+    "$(awk -v t="$t" 'BEGIN { for (i = 1; i <= 6; i++) printf "%d ", i * t / 6 }')"
 } > "$res/long15_table.md"
 # What each seed-1 team plays at the end (fresh greedy episodes; --resume writes models/ of runs
 # that finished before finetune kept it).
