@@ -48,22 +48,22 @@ for y in test_win_rate:"greedy win rate" train_win_rate:"win rate of the explori
   "$app" plot $args --y "${y%%:*}" --title "football pc_ok, $t steps: ${y#*:} (mean of 3 seeds; controls: 1 seed)" \
     --out "$res/long15_${y%%:*}.svg" --force
 done
+names="$(cut -d' ' -f1 "$out/long15_jobs.txt" | sort | tr '\n' ' ')"
 {
   scripts/experiments/finetune_summary.sh "$out" long15_pc_ok "spd scratch" "1 2 3"
   scripts/experiments/finetune_summary.sh "$out" long15_pc_ok "spdagent untrained" 1 | tail -n 2
   echo
-  scripts/experiments/finetune_runs_table.sh "$out" "$(cut -d' ' -f1 "$out/long15_jobs.txt" | sort | tr '\n' ' ')"
+  scripts/experiments/finetune_runs_table.sh "$out" "$names"
   echo
-  scripts/experiments/finetune_win_marks.sh "$out" "$(cut -d' ' -f1 "$out/long15_jobs.txt" | sort | tr '\n' ' ')" \
-    "$(awk -v t="$t" 'BEGIN { for (i = 1; i <= 6; i++) printf "%d ", i * t / 6 }')"
+  scripts/experiments/finetune_win_marks.sh "$out" "$names" "$(awk -v t="$t" 'BEGIN { for (i = 1; i <= 6; i++) printf "%d ", i * t / 6 }')"
 } > "$res/long15_table.md"
 # What each seed-1 team plays at the end (fresh greedy episodes; --resume writes models/ of runs
 # that finished before finetune kept it).
 for init in spd scratch spdagent untrained; do
   name=long15_pc_ok_${init}_s1
-  "$app" finetune --resume --run-dir "$out/$name" >/dev/null 2>&1
+  [ -f "$out/$name/models/policy.params" ] || "$app" finetune --resume --run-dir "$out/$name" >/dev/null 2>&1
   "$app" render "$out/$name" --grid --episodes 3 --out "$res/${name}_team.svg" --force
   if command -v rsvg-convert >/dev/null 2>&1; then rsvg-convert -w 1000 "$res/${name}_team.svg" -o "$res/${name}_team.png"; fi
 done
-for name in $(cut -d' ' -f1 "$out/long15_jobs.txt"); do cp "$out/$name/metrics.csv" "$res/$name.csv"; done
+for name in $names; do cp "$out/$name/metrics.csv" "$res/$name.csv"; done
 echo "results in $res"

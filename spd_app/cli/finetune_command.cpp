@@ -11,14 +11,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cli/atomic_file.hpp"
 #include "cli/env_factory.hpp"
 #include "cli/errors.hpp"
 #include "cli/progress.hpp"
 #include "cli/run_dir.hpp"
 #include "cli/run_loop.hpp"
 #include "cli/text_format.hpp"
-#include "nn/optim.hpp"
 #include "url/evaluate.hpp"
 #include "url/finetuner.hpp"
 
@@ -205,13 +203,8 @@ int run_finetune(const AppConfig& config, const fs::path& run_dir, bool resume) 
   // The team the run stands for now (chosen, or best-scored while selecting), for render and
   // for starting other runs from it; rewritten with every checkpoint.
   auto save_models = [&] {
-    fs::create_directories(dir.path() / "models");
     marl::QmixLearner& team = ft.learner(ft.leader());
-    std::ostringstream params, whole;
-    nn::save_parameters(params, team.agent().parameters());
-    team.save(whole);
-    write_file_atomic(url::finetuned_model_path(dir.path()), params.str());
-    write_file_atomic(dir.path() / "models" / "policy.learner", whole.str());
+    save_team_models(dir.path(), "policy", team.agent(), team);
   };
 
   bool restored = false;

@@ -14,7 +14,6 @@
 #include "cli/run_dir.hpp"
 #include "cli/run_loop.hpp"
 #include "cli/text_format.hpp"
-#include "nn/optim.hpp"
 #include "url/pretrainer.hpp"
 
 namespace spd::cli {
@@ -129,15 +128,7 @@ int run_pretrain(const AppConfig& config, const std::filesystem::path& run_dir, 
   }
 
   auto save_models = [&] {
-    std::filesystem::create_directories(dir.path() / "models");
-    for (int z = 0; z < Z; ++z) {
-      std::ostringstream out;
-      nn::save_parameters(out, pre.agent(z).parameters());
-      write_file_atomic(dir.path() / "models" / ("skill_" + std::to_string(z) + ".params"), out.str());
-      std::ostringstream whole;  // agent, mixer, targets and optimiser: what finetune starts from
-      pre.learner(z).save(whole);
-      write_file_atomic(dir.path() / "models" / ("skill_" + std::to_string(z) + ".learner"), whole.str());
-    }
+    for (int z = 0; z < Z; ++z) save_team_models(dir.path(), "skill_" + std::to_string(z), pre.agent(z), pre.learner(z));
   };
   auto save_checkpoint = [&](double elapsed) {
     st.last_ckpt_t = pre.t_env();

@@ -2,7 +2,11 @@
 
 #include <chrono>
 #include <csignal>
+#include <sstream>
 #include <stdexcept>
+
+#include "cli/atomic_file.hpp"
+#include "nn/optim.hpp"
 
 namespace spd::cli {
 
@@ -42,6 +46,17 @@ std::optional<CheckpointBlobs> restore_latest(RunDirectory& dir, std::initialize
       throw std::runtime_error("checkpoint step_" + std::to_string(*latest) + " lacks " + name);
   if (step) *step = *latest;
   return blobs;
+}
+
+void save_team_models(const std::filesystem::path& run_dir, const std::string& stem, marl::RnnAgent& agent,
+                      const marl::QmixLearner& learner) {
+  const std::filesystem::path models = run_dir / "models";
+  std::filesystem::create_directories(models);
+  std::ostringstream params, whole;
+  nn::save_parameters(params, agent.parameters());
+  learner.save(whole);
+  write_file_atomic(models / (stem + ".params"), params.str());
+  write_file_atomic(models / (stem + ".learner"), whole.str());
 }
 
 }  // namespace spd::cli

@@ -1,12 +1,14 @@
 #pragma once
-// Pieces the long-running commands (train, pretrain) share: a wall clock, an interrupt flag set
-// by SIGINT/SIGTERM so the loop can save a checkpoint and stop cleanly, and restoring the newest
-// checkpoint of a run directory.
+// Pieces the long-running commands (train, pretrain, finetune) share: a wall clock, an interrupt
+// flag set by SIGINT/SIGTERM so the loop can save a checkpoint and stop cleanly, restoring the
+// newest checkpoint of a run directory, and writing a team's model files.
 #include <atomic>
+#include <filesystem>
 #include <optional>
 #include <string>
 
 #include "cli/run_dir.hpp"
+#include "marl/qmix_learner.hpp"
 
 namespace spd::cli {
 
@@ -30,5 +32,11 @@ class InterruptGuard {
 // the run has none yet (then the metrics rows written so far are dropped: they are regenerated).
 std::optional<CheckpointBlobs> restore_latest(RunDirectory& dir, std::initializer_list<const char*> required,
                                               long long* step = nullptr);
+
+// A team's files in <run_dir>/models/, each written atomically: <stem>.params, its agent's
+// parameters (what evaluate and render read), and <stem>.learner, the whole learner (agent,
+// mixer, targets, Adam state: what finetune starts from). `agent` is learner.agent().
+void save_team_models(const std::filesystem::path& run_dir, const std::string& stem, marl::RnnAgent& agent,
+                      const marl::QmixLearner& learner);
 
 }  // namespace spd::cli
