@@ -33,3 +33,9 @@ if(TARGET spd_envs)
   add_executable(football_policies football_policies.cpp)
   target_link_libraries(football_policies PRIVATE spd_envs gwot_build_flags)
 endif()
+# SPD rewards and d_sp under the reference's numerics: per-problem against batch-wide stopping
+# on a trained run's episodes (docs/unsupervised-rewards.md, "GW numerics").
+if(TARGET spd_cli)
+  add_executable(spd_reward_stopping spd_reward_stopping.cpp)
+  target_link_libraries(spd_reward_stopping PRIVATE spd_cli gwot_build_flags)
+endif()

@@ -18,10 +18,13 @@
 #include "gwot/error.hpp"
 #include "test_util.hpp"
 #include "gwot/graph_set.hpp"
+#include "reference_gw.hpp"
 
 using gwot::BatchedGWOptions;
 using gwot::GraphBatch;
 using gwot::Index;
+using gwot_test::RefProblem;
+using gwot_test::reference_batch;
 
 // Test hooks of libgwot/src/batched.cpp (not part of the public API): the lane-wise exp of the
 // batched kernel and the per-problem loop's division-free relative-change tests.
@@ -46,84 +49,6 @@ std::vector<double> random_graphs(Index count, Index n, unsigned seed, double sc
             std::hypot(x[std::size_t(i)] - x[std::size_t(j)], y[std::size_t(i)] - y[std::size_t(j)]);
   }
   return g;
-}
-
-struct RefProblem {
-  const double* Cs;
-  const double* Ct;
-};
-
-// The SPD reference algorithm written plainly, batch-wide stopping, +1e-10 guards.
-std::vector<double> reference_batch(const std::vector<RefProblem>& P, Index n, Index m, const BatchedGWOptions& o) {
-  const std::size_t N = P.size();
-  const double p = 1.0 / n, q = 1.0 / m;
-  std::vector<std::vector<double>> T(N, std::vector<double>(std::size_t(n * m), p * q)), K = T, L = T;
-  std::vector<std::vector<double>> a(N, std::vector<double>(std::size_t(n))), b(N, std::vector<double>(std::size_t(m)));
-  auto cost = [&](std::size_t k) {
-    const double* Cs = P[k].Cs;
-    const double* Ct = P[k].Ct;
-    for (Index i = 0; i < n; ++i)
-      for (Index j = 0; j < m; ++j) {
-        double cs = 0, ct = 0, x = 0;
-        for (Index i2 = 0; i2 < n; ++i2) cs += Cs[i * n + i2] * Cs[i * n + i2] * p;
-        for (Index j2 = 0; j2 < m; ++j2) ct += Ct[j * m + j2] * Ct[j * m + j2] * q;
-        for (Index i2 = 0; i2 < n; ++i2)
-          for (Index j2 = 0; j2 < m; ++j2) x += Cs[i * n + i2] * T[k][std::size_t(i2 * m + j2)] * Ct[j2 * m + j];
-        L[k][std::size_t(i * m + j)] = cs + ct - 2 * x;
-      }
-  };
-  for (int it = 0; it < o.outer_iter; ++it) {
-    for (std::size_t k = 0; k < N; ++k) {
-      cost(k);
-      for (Index e = 0; e < n * m; ++e) {
-        const double base = std::exp(-L[k][std::size_t(e)] / o.beta);
-        K[k][std::size_t(e)] = o.solver == gwot::BatchedSolver::Proximal ? base * T[k][std::size_t(e)] : base;
-      }
-      std::fill(a[k].begin(), a[k].end(), p);
-    }
-    for (int s = 0; s < o.inner_iter; ++s) {
-      double worst = 0;
-      for (std::size_t k = 0; k < N; ++k) {
-        for (Index j = 0; j < m; ++j) {
-          double t = 0;
-          for (Index i = 0; i < n; ++i) t += K[k][std::size_t(i * m + j)] * a[k][std::size_t(i)];
-          b[k][std::size_t(j)] = q / (t + 1e-10);
-        }
-        double num = 0, den = 0;
-        for (Index i = 0; i < n; ++i) {
-          double t = 0;
-          for (Index j = 0; j < m; ++j) t += K[k][std::size_t(i * m + j)] * b[k][std::size_t(j)];
-          const double an = p / (t + 1e-10);
-          num += std::abs(an - a[k][std::size_t(i)]);
-          den += std::abs(a[k][std::size_t(i)]);
-          a[k][std::size_t(i)] = an;
-        }
-        worst = std::max(worst, num / (den + 1e-10));
-      }
-      if (worst <= o.inner_tol) break;
-    }
-    double worst = 0;
-    for (std::size_t k = 0; k < N; ++k) {
-      double num = 0, den = 0;
-      for (Index i = 0; i < n; ++i)
-        for (Index j = 0; j < m; ++j) {
-          const double t = a[k][std::size_t(i)] * K[k][std::size_t(i * m + j)] * b[k][std::size_t(j)];
-          num += std::abs(t - T[k][std::size_t(i * m + j)]);
-          den += std::abs(T[k][std::size_t(i * m + j)]);
-          T[k][std::size_t(i * m + j)] = t;
-        }
-      worst = std::max(worst, num / (den + 1e-10));
-    }
-    if (worst <= o.outer_tol) break;
-  }
-  std::vector<double> v(N);
-  for (std::size_t k = 0; k < N; ++k) {
-    cost(k);
-    double s = 0;
-    for (Index e = 0; e < n * m; ++e) s += L[k][std::size_t(e)] * T[k][std::size_t(e)];
-    v[k] = s;
-  }
-  return v;
 }
 
 BatchedGWOptions reference_options() {
@@ -427,3 +352,80 @@ TEST_CASE("per-problem mode flushes subnormals on its own threads only and resto
   for (Index k = 0; k < r.values.size(); ++k) CHECK(std::abs(double(r.values[k]) - rd.values[k]) <= 1e-5);
 }
 #endif
+
+namespace {
+
+// Distance matrix of 4 points (x0, y0, ..., x3, y3).
+std::vector<double> distances4(const std::vector<double>& xy) {
+  std::vector<double> g(16);
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      g[std::size_t(i * 4 + j)] = std::hypot(xy[std::size_t(2 * i)] - xy[std::size_t(2 * j)],
+                                             xy[std::size_t(2 * i + 1)] - xy[std::size_t(2 * j + 1)]);
+  return g;
+}
+std::vector<double> square(double s) { return distances4({0, 0, s, 0, s, s, 0, s}); }
+std::vector<double> line(double d) { return distances4({0, 0, d, 0, 2 * d, 0, 3 * d, 0}); }
+
+double gw_one(const std::vector<double>& a, const std::vector<double>& b, gwot::BatchedNumerics numerics) {
+  BatchedGWOptions o;
+  o.numerics = numerics;
+  return gwot::batched_gw_all_pairs(GraphBatch<double>{a.data(), 1, 4}, GraphBatch<double>{b.data(), 1, 4}, o).values[0];
+}
+
+}  // namespace
+
+TEST_CASE("reference numerics collapse pairs of large graphs to 0 where Safe numerics do not") {
+  // docs/batched-gw.md, "Where the reference numerics collapse": beta 0.1, squares and a line.
+  struct Case {
+    std::vector<double> a, b;
+    double safe;
+    bool collapses;
+  };
+  const std::vector<Case> cases{{square(0.6), square(2.0), 2.61, false},
+                                {square(0.6), square(2.4), 4.02, true},
+                                {square(0.6), square(3.0), 6.74, true},
+                                {square(2.0), line(1.6), 3.57, true}};
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    CAPTURE(c);
+    const double safe = gw_one(cases[c].a, cases[c].b, gwot::BatchedNumerics::Safe);
+    const double ref = gw_one(cases[c].a, cases[c].b, gwot::BatchedNumerics::Reference);
+    CHECK(safe == doctest::Approx(cases[c].safe).epsilon(0.005));
+    // The plain transcription of the reference agrees, collapsed or not.
+    const auto direct = reference_batch({{cases[c].a.data(), cases[c].b.data()}}, 4, 4, reference_options());
+    CHECK(ref == doctest::Approx(direct[0]).epsilon(1e-9).scale(1e-12));
+    if (cases[c].collapses) CHECK(ref < 1e-9);
+    else CHECK(ref == doctest::Approx(safe).epsilon(0.005));
+  }
+}
+
+TEST_CASE("dsp_metric with compare_gw: the second solver's metric on the same draws, and the collapsed pairs") {
+  // Two kinds of sets: compact graphs (nothing collapses) and spread ones (the reference loses many).
+  const Index n = 4, count = 30;
+  for (const double scale : {0.3, 2.0}) {
+    CAPTURE(scale);
+    std::vector<std::vector<double>> g;
+    for (unsigned k = 0; k < 3; ++k) g.push_back(random_graphs(count, n, 40 + k, scale));
+    std::vector<GraphBatch<double>> sets;
+    for (const auto& x : g) sets.push_back({x.data(), count, n});
+    gwot::DspMetricOptions ref;
+    ref.subset = 6;
+    ref.repeats = 3;
+    ref.seed = 9;
+    ref.set.gw.numerics = gwot::BatchedNumerics::Reference;
+    gwot::DspMetricOptions safe = ref;
+    safe.set.gw.numerics = gwot::BatchedNumerics::Safe;
+    auto both = ref;
+    both.compare_gw = safe.set.gw;
+    const auto rb = gwot::dsp_metric(sets, both), rr = gwot::dsp_metric(sets, ref), rs = gwot::dsp_metric(sets, safe);
+    CHECK(rb.mean == rr.mean);
+    CHECK(rb.compare_mean == rs.mean);
+    for (Index z = 0; z < 3; ++z) CHECK(rb.compare_per_set_mean[z] == rs.per_set_mean[z]);
+    CHECK(rb.problems == 3 * 3 * 6 * 12);  // sets x repeats x (subset x subset x other sets)
+    CHECK(rr.problems == rb.problems);
+    CHECK(rb.compare_collapsed == 0);      // Safe never reports 0 where the reference does not
+    if (scale < 1) CHECK(rb.collapsed == 0);
+    else CHECK(rb.collapsed > rb.problems / 10);
+    CHECK(std::isnan(rr.compare_mean));
+  }
+}

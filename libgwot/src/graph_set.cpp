@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -39,6 +40,14 @@ bool DspMetricOptions::is_valid(std::string* why) const {
   std::string inner;
   if (!set.is_valid(&inner)) {
     if (why) *why = "set." + inner;
+    return false;
+  }
+  if (compare_gw && !compare_gw->is_valid(&inner)) {
+    if (why) *why = "compare_gw." + inner;
+    return false;
+  }
+  if (!std::isfinite(collapse_threshold) || collapse_threshold < 0) {
+    if (why) *why = "collapse_threshold must be finite and >= 0";
     return false;
   }
   return true;
@@ -169,25 +178,50 @@ DspMetricResult dsp(const std::vector<GraphBatch<S>>& sets, const DspMetricOptio
       std::copy(g.graph(idx[std::size_t(i)]), g.graph(idx[std::size_t(i)]) + nn, out.begin() + i * nn);
     }
   };
+  GraphSetOptions so = o.set;
+  so.optimal_matching = true;
+  so.matching_gw.reset();
+  GraphSetOptions co = so;
+  if (o.compare_gw) {
+    co.gw = *o.compare_gw;
+    res.compare_per_set_mean.setZero(Index(Z));
+    res.compare_per_set_std.setZero(Index(Z));
+  } else {
+    res.compare_mean = std::numeric_limits<double>::quiet_NaN();
+  }
+  const double th = o.collapse_threshold;
+  auto mean_std = [](const std::vector<double>& vals, double& mean, double& sd) {
+    const Eigen::Map<const Eigen::VectorXd> v(vals.data(), Index(vals.size()));
+    mean = v.mean();
+    sd = std::sqrt((v.array() - v.mean()).square().mean());
+  };
   std::vector<std::vector<S>> bufs(Z);
   for (std::size_t z = 0; z < Z; ++z) {
-    std::vector<double> vals;
+    std::vector<double> vals, compare_vals;
     for (int r = 0; r < o.repeats; ++r) {
       for (std::size_t k = 0; k < Z; ++k) sample(sets[k], bufs[k]);
       const GraphBatch<S> cur{bufs[z].data(), sub, sets[z].n};
       std::vector<GraphBatch<S>> others;
       for (std::size_t k = 0; k < Z; ++k)
         if (k != z) others.push_back({bufs[k].data(), sub, sets[k].n});
-      GraphSetOptions so = o.set;
-      so.optimal_matching = true;
-      so.matching_gw.reset();
-      vals.push_back(discrepancy(cur, others, so).discrepancy);
+      const GraphSetResult<S> d = discrepancy(cur, others, so);
+      vals.push_back(d.discrepancy);
+      res.problems += d.problems;
+      if (!o.compare_gw) continue;
+      const GraphSetResult<S> c = discrepancy(cur, others, co);
+      compare_vals.push_back(c.discrepancy);
+      for (std::size_t k = 0; k < d.costs.size(); ++k) {
+        const auto& a = d.costs[k];
+        const auto& b = c.costs[k];
+        res.collapsed += ((a.array() <= S(th)) && (b.array() > S(th))).count();
+        res.compare_collapsed += ((b.array() <= S(th)) && (a.array() > S(th))).count();
+      }
     }
-    const Eigen::Map<const Eigen::VectorXd> v(vals.data(), Index(vals.size()));
-    res.per_set_mean[Index(z)] = v.mean();
-    res.per_set_std[Index(z)] = std::sqrt((v.array() - v.mean()).square().mean());
+    mean_std(vals, res.per_set_mean[Index(z)], res.per_set_std[Index(z)]);
+    if (o.compare_gw) mean_std(compare_vals, res.compare_per_set_mean[Index(z)], res.compare_per_set_std[Index(z)]);
   }
   res.mean = res.per_set_mean.mean();
+  if (o.compare_gw) res.compare_mean = res.compare_per_set_mean.mean();
   return res;
 }
 

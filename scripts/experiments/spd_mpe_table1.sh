@@ -5,6 +5,8 @@
 # 128), everything else the SPD code's defaults. 3 seeds per method (Table 1) and the Fig. 2
 # ablations of SPD on seed 1: beta_r in {0.1, 10} (1 is the main run), sparse return, no
 # matching, sub-optimal matching (25 outer GW iterations). Then evaluation, figures, renders.
+# gwot's Safe GW numerics and WURL's aligned rewards (the built-in defaults); the reference
+# pipeline's table is scripts/experiments/spd_mpe_reference.sh.
 # Two runs at a time, one thread each; every run resumes where it stopped if interrupted.
 #   scripts/experiments/spd_mpe_table1.sh [BUILD_DIR] [OUT_DIR] [T_MAX] [RESULTS_DIR] [EVALUATE_OPTIONS]
 # Defaults: build/release, runs/spd_mpe, 300000, docs/results/spd_mpe, none (the reference's
@@ -21,7 +23,8 @@ eval_opts="${5:-}"
 mkdir -p "$out" "$res"
 
 common="run.t_max=$tmax run.threads=1 run.log_interval=10000 run.test_interval=20000 run.test_nepisode=8 \
-run.checkpoint_interval=50000 qmix.rnn_hidden_dim=64 qmix.batch_size=32"
+run.checkpoint_interval=50000 qmix.rnn_hidden_dim=64 qmix.batch_size=32 \
+url.gw_numerics=safe url.wurl_rewards=aligned"
 
 # One line per run: name algorithm seed extra-overrides
 jobs="$out/jobs.txt"

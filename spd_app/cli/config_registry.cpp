@@ -250,6 +250,10 @@ std::vector<ConfigKey> build_registry() {
   using url::Algorithm;
   using url::DiaynReward;
   using url::GwValue;
+  using url::GwNumerics;
+  using url::GwStopping;
+  using url::GraphScale;
+  using url::WurlRewards;
   using url::SkillOrder;
   using url::TargetSampling;
   using url::UrlConfig;
@@ -379,6 +383,18 @@ std::vector<ConfigKey> build_registry() {
   k.push_back(choice_key("url.gw_value", url, &UrlConfig::gw_value, {"squared", "root"},
                          {GwValue::Squared, GwValue::Root},
                          "SPD: d_gw as the squared-loss GW value (reference) or its square root"));
+  k.push_back(choice_key("url.gw_numerics", url, &UrlConfig::gw_numerics, {"safe", "reference"},
+                         {GwNumerics::Safe, GwNumerics::Reference},
+                         "SPD: GW numerics: shifted exp with log-domain re-solve, or the reference's plain exp and "
+                         "+1e-10 guards (large graphs collapse to d_gw = 0)"));
+  k.push_back(choice_key("url.gw_stopping", url, &UrlConfig::gw_stopping, {"per_problem", "batch_wide"},
+                         {GwStopping::PerProblem, GwStopping::BatchWide},
+                         "SPD: each GW problem stops on its own tolerance, or the whole batch iterates until "
+                         "all have converged (reference)"));
+  k.push_back(choice_key("url.graph_scale", url, &UrlConfig::graph_scale, {"none", "mean_distance"},
+                         {GraphScale::None, GraphScale::MeanDistance},
+                         "SPD: synergy graphs as they are (reference), or each divided by its mean node distance "
+                         "(the reward then measures shape only)"));
   k.push_back(choice_key("url.diayn_reward", url, &UrlConfig::diayn_reward, {"floored", "paper"},
                          {DiaynReward::Floored, DiaynReward::Paper},
                          "DIAYN: max(log q, 10 log(1/Z)) (reference) or log q - log p(z) (paper)"));
@@ -388,6 +404,10 @@ std::vector<ConfigKey> build_registry() {
                         "DIAYN: samples per discriminator update (one per episode)"));
   k.push_back(field_key("url.wurl_projections", url, &UrlConfig::wurl_projections,
                         "WURL: random projections of the sliced transport estimate"));
+  k.push_back(choice_key("url.wurl_rewards", url, &UrlConfig::wurl_rewards, {"aligned", "reference"},
+                         {WurlRewards::Aligned, WurlRewards::Reference},
+                         "WURL: each step gets its own transport cost, or the reference's gather order (costs "
+                         "permuted among steps; sums unchanged)"));
 
   k.push_back(field_key("finetune.from", finetune, &FinetuneConfig::from,
                         "pretraining run directory whose skills start the teams (empty: QMIX from scratch)"));

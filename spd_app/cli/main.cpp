@@ -57,6 +57,7 @@ struct EvaluateArgs {
   std::vector<std::string> runs;
   int episodes = 50, dsr_steps = 1000, dsp_repeats = 150, dsp_samples = 25, threads = 0;
   std::string seed, out, json;  // seed: empty for each run's run.seed
+  std::string gw_numerics = "safe", gw_stopping = "per_problem";
   bool force = false;
 };
 
@@ -219,6 +220,10 @@ int evaluate_command(const EvaluateArgs& args) {
   request.options.dsp.repeats = args.dsp_repeats;
   request.options.dsp.samples = args.dsp_samples;
   request.options.dsp.set.gw.num_threads = args.threads;
+  request.options.dsp.set.gw.numerics =
+      args.gw_numerics == "reference" ? gwot::BatchedNumerics::Reference : gwot::BatchedNumerics::Safe;
+  request.options.dsp.set.gw.stopping =
+      args.gw_stopping == "batch_wide" ? gwot::BatchedStopping::BatchWide : gwot::BatchedStopping::PerProblem;
   try {
     request.seed = parse_seed(args.seed);
   } catch (const UsageError& e) {
@@ -382,6 +387,15 @@ int run(int argc, char** argv) {
   evaluate->add_option("--dsp-samples", evaluate_args.dsp_samples, "graphs per skill and d_sp draw")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  evaluate->add_option("--gw-numerics", evaluate_args.gw_numerics,
+                       "numerics of d_sp's GW solver: safe, or reference (the SPD code's +1e-10 guards, under "
+                       "which large graphs collapse to 0); the other is reported beside it")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"safe", "reference"}));
+  evaluate->add_option("--gw-stopping", evaluate_args.gw_stopping,
+                       "d_sp's GW stopping: per_problem, or batch_wide (the SPD code's; slower)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"per_problem", "batch_wide"}));
   evaluate->add_option("--seed", evaluate_args.seed, "evaluation seed (default: each run's run.seed)");
   evaluate->add_option("--threads", evaluate_args.threads, "worker threads (0 = all cores)")
       ->capture_default_str()

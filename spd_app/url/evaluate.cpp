@@ -375,31 +375,33 @@ DspResult synergy_pattern_discrepancy(const EvaluationData& data, const DspOptio
   o.repeats = options.repeats;
   o.seed = options.seed;
   o.set = options.set;
+  // The other numerics on the same draws; the collapse is counted from the reference's side.
+  const bool reference = options.set.gw.numerics == gwot::BatchedNumerics::Reference;
+  o.compare_gw = options.set.gw;
+  o.compare_gw->numerics = reference ? gwot::BatchedNumerics::Safe : gwot::BatchedNumerics::Reference;
   const gwot::DspMetricResult m = gwot::dsp_metric(sets, o);
   DspResult r;
   r.d_sp = m.mean;
   r.samples = static_cast<int>(m.subset);
   r.per_skill_mean.assign(m.per_set_mean.begin(), m.per_set_mean.end());
   r.per_skill_std.assign(m.per_set_std.begin(), m.per_set_std.end());
+  r.d_sp_numerics_safe = reference ? m.compare_mean : m.mean;
+  r.d_sp_numerics_reference = reference ? m.mean : m.compare_mean;
+  r.pair_problems = static_cast<long long>(m.problems);
+  const auto collapsed = static_cast<double>(reference ? m.collapsed : m.compare_collapsed);
+  r.collapsed_share = m.problems > 0 ? collapsed / double(m.problems) : kNaN;
 
   // The same draws (same seed) on each graph divided by its mean off-diagonal distance.
-  const int n = data.nodes;
-  const std::size_t per_graph = std::size_t(n) * std::size_t(n);
   double edge_sum = 0.0;
   long long graphs_seen = 0;
-  for (std::vector<float>& g : graphs)
-    for (std::size_t at = 0; at + per_graph <= g.size(); at += per_graph) {
-      double sum = 0.0;
-      for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j)
-          if (i != j) sum += g[at + std::size_t(i) * std::size_t(n) + std::size_t(j)];
-      const double mean = n > 1 ? sum / double(n * (n - 1)) : 0.0;
-      edge_sum += mean;
-      ++graphs_seen;
-      if (mean > 0.0)
-        for (std::size_t e = 0; e < per_graph; ++e) g[at + e] = float(g[at + e] / mean);
-    }
+  for (std::size_t z = 0; z < graphs.size(); ++z) {
+    const int count = data.skills[z].steps();
+    edge_sum += divide_by_mean_distance(graphs[z], data.nodes) * double(count);
+    graphs_seen += count;
+  }
   r.mean_edge = graphs_seen > 0 ? edge_sum / double(graphs_seen) : kNaN;
+  o.set.gw.numerics = gwot::BatchedNumerics::Safe;
+  o.compare_gw.reset();
   r.d_sp_scale_free = gwot::dsp_metric(sets, o).mean;
   return r;
 }
@@ -474,7 +476,10 @@ EvaluationSummary summarise_runs(const std::vector<RunEvaluation>& runs) {
            (summary.methods[g].algorithm != run.algorithm || summary.methods[g].label != run.label))
       ++g;
     if (g == summary.methods.size()) {
-      summary.methods.push_back(MethodSummary{run.algorithm, run.label, {}, {}, {}, {}, {}, {}, {}});
+      MethodSummary m;
+      m.algorithm = run.algorithm;
+      m.label = run.label;
+      summary.methods.push_back(std::move(m));
       members.emplace_back();
     }
     summary.methods[g].seeds.push_back(run.run_seed);
@@ -493,6 +498,9 @@ EvaluationSummary summarise_runs(const std::vector<RunEvaluation>& runs) {
     m.d_sp = mean_std(column(members[g], [](const RunEvaluation& r) { return r.dsp.d_sp; }));
     m.mean_edge = mean_std(column(members[g], [](const RunEvaluation& r) { return r.dsp.mean_edge; }));
     m.d_sp_scale_free = mean_std(column(members[g], [](const RunEvaluation& r) { return r.dsp.d_sp_scale_free; }));
+    m.d_sp_numerics_safe = mean_std(column(members[g], [](const RunEvaluation& r) { return r.dsp.d_sp_numerics_safe; }));
+    m.d_sp_numerics_reference = mean_std(column(members[g], [](const RunEvaluation& r) { return r.dsp.d_sp_numerics_reference; }));
+    m.collapsed_share = mean_std(column(members[g], [](const RunEvaluation& r) { return r.dsp.collapsed_share; }));
     if (std::isfinite(m.d_sp.mean) && !(m.d_sp.mean <= summary.d_sp_reference)) {
       summary.d_sp_reference = m.d_sp.mean;
       summary.reference_method = m.label.empty() ? m.algorithm : m.algorithm + " (" + m.label + ")";
@@ -532,6 +540,12 @@ std::string plus_minus(const MeanStd& m, int decimals) {
   return fixed(m.mean, decimals) + " ± " + fixed(m.std, decimals);
 }
 
+MeanStd percent(MeanStd m) {
+  m.mean *= 100.0;
+  m.std *= 100.0;
+  return m;
+}
+
 std::string plus_minus_significant(const MeanStd& m) {
   if (!std::isfinite(m.mean)) return "n/a";
   return significant(m.mean) + " ± " + significant(m.std);
@@ -558,6 +572,13 @@ std::string method_name(const std::string& algorithm, const std::string& label) 
   return label.empty() ? algorithm : algorithm + " (" + label + ")";
 }
 
+const char* numerics_name(gwot::BatchedNumerics n) {
+  return n == gwot::BatchedNumerics::Reference ? "reference" : "safe";
+}
+const char* stopping_name(gwot::BatchedStopping s) {
+  return s == gwot::BatchedStopping::BatchWide ? "batch_wide" : "per_problem";
+}
+
 std::string settings_text(const EvaluateOptions& o) {
   const gwot::BatchedGWOptions& gw = o.dsp.set.gw;
   std::string t;
@@ -574,7 +595,11 @@ std::string settings_text(const EvaluateOptions& o) {
        std::string(o.dsp.set.value == gwot::GraphSetValue::Root ? "root" : "squared") + " GW values to the nearest other skill; mean over draws and skills. GW: " +
        std::string(gw.solver == gwot::BatchedSolver::Proximal ? "proximal" : "entropic") + ", beta " +
        significant(gw.beta) + ", " + std::to_string(gw.outer_iter) + " x " + std::to_string(gw.inner_iter) +
-       " iterations, tolerances " + significant(gw.outer_tol) + " / " + significant(gw.inner_tol) + ".\n";
+       " iterations, tolerances " + significant(gw.outer_tol) + " / " + significant(gw.inner_tol) + ", " +
+       numerics_name(gw.numerics) + " numerics, " + stopping_name(gw.stopping) +
+       " stopping. The other numerics run on the same draws (columns d_sp safe / d_sp reference); "
+       "collapsed pairs: the share of the draws' pairwise GW problems whose value is <= 1e-9 under the "
+       "reference's numerics while Safe numerics give more.\n";
   return t;
 }
 
@@ -588,31 +613,37 @@ std::string evaluation_markdown(const std::vector<RunEvaluation>& runs, const Ev
 
   md += "\n## Methods (mean ± std over seeds)\n\n";
   md += "| method | runs | seeds | DSR | held-out accuracy | d_sp | normalised d_sp | mean node distance | "
-        "scale-free d_sp |\n";
-  md += "|---|---|---|---|---|---|---|---|---|\n";
+        "scale-free d_sp | d_sp safe | d_sp reference | collapsed pairs |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const MethodSummary& m : summary.methods)
     md += "| " + cell(method_name(m.algorithm, m.label)) + " | " + std::to_string(m.dsr.n) + " | " +
           seed_list(m.seeds) + " | " + plus_minus(m.dsr, 3) + " | " + plus_minus(m.heldout_accuracy, 3) + " | " +
           plus_minus_significant(m.d_sp) + " | " + plus_minus(m.d_sp_normalised, 3) + " | " +
-          plus_minus_significant(m.mean_edge) + " | " + plus_minus_significant(m.d_sp_scale_free) + " |\n";
+          plus_minus_significant(m.mean_edge) + " | " + plus_minus_significant(m.d_sp_scale_free) + " | " +
+          plus_minus_significant(m.d_sp_numerics_safe) + " | " + plus_minus_significant(m.d_sp_numerics_reference) +
+          " | " + plus_minus(percent(m.collapsed_share), 1) + " % |\n";
   md += "\nstd is the population standard deviation over a method's runs (0 for a single run). "
         "Normalised d_sp: each run's d_sp divided by the largest method mean, " +
         significant(summary.d_sp_reference) +
         (summary.reference_method.empty() ? std::string() : " (" + cell(summary.reference_method) + ")") +
         ", as Table 1 of the paper presents it. Not in the reference: the mean distance between two "
         "synergy nodes, and scale-free d_sp, the same draws on graphs divided by their own mean distance "
-        "(squared GW grows with the square of the scale; this measures the shape of the patterns only).\n";
+        "(squared GW grows with the square of the scale; this measures the shape of the patterns only; "
+        "Safe numerics). d_sp is the d_sp of the " + std::string(numerics_name(options.dsp.set.gw.numerics)) +
+        " column.\n";
 
   md += "\n## Runs\n\n";
   md += std::string("| run |") + (labels ? " label |" : "") +
-        " method | seed | eval seed | skills | samples | DSR | fit accuracy | held-out accuracy | held-out DSR | d_sp |\n";
-  md += std::string("|---|") + (labels ? "---|" : "") + "---|---|---|---|---|---|---|---|---|---|\n";
+        " method | seed | eval seed | skills | samples | DSR | fit accuracy | held-out accuracy | held-out DSR | d_sp | "
+        "d_sp safe | d_sp reference | collapsed pairs |\n";
+  md += std::string("|---|") + (labels ? "---|" : "") + "---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RunEvaluation& r : runs)
     md += "| " + cell(r.run) + " | " + (labels ? cell(r.label) + " | " : "") + cell(r.algorithm) + " | " +
           std::to_string(r.run_seed) + " | " + std::to_string(r.eval_seed) + " | " + std::to_string(r.skills) +
           " | " + std::to_string(r.samples) + " | " + fixed(r.dsr.dsr, 3) + " | " + fixed(r.dsr.fit_accuracy, 3) +
           " | " + fixed(r.dsr.heldout_accuracy, 3) + " | " + fixed(r.dsr.heldout_dsr, 3) + " | " +
-          significant(r.dsp.d_sp) + " |\n";
+          significant(r.dsp.d_sp) + " | " + significant(r.dsp.d_sp_numerics_safe) + " | " +
+          significant(r.dsp.d_sp_numerics_reference) + " | " + fixed(100.0 * r.dsp.collapsed_share, 1) + " % |\n";
 
   md += "\n## Per skill\n";
   for (const RunEvaluation& r : runs) {
@@ -643,7 +674,9 @@ std::string evaluation_json(const std::vector<RunEvaluation>& runs, const Evalua
                 {"value", options.dsp.set.value == gwot::GraphSetValue::Root ? "root" : "squared"},
                 {"gw", {{"solver", gw.solver == gwot::BatchedSolver::Proximal ? "proximal" : "entropic"},
                         {"beta", gw.beta}, {"outer_iterations", gw.outer_iter}, {"inner_iterations", gw.inner_iter},
-                        {"outer_tol", gw.outer_tol}, {"inner_tol", gw.inner_tol}}}}},
+                        {"outer_tol", gw.outer_tol}, {"inner_tol", gw.inner_tol},
+                        {"numerics", numerics_name(gw.numerics)}, {"stopping", stopping_name(gw.stopping)}}},
+                {"collapse_threshold", 1e-9}}},
       {"std", "population"}};
   j["runs"] = json::array();
   for (const RunEvaluation& r : runs) {
@@ -660,7 +693,10 @@ std::string evaluation_json(const std::vector<RunEvaluation>& runs, const Evalua
                          {"heldout_accuracy", r.dsr.heldout_accuracy}, {"heldout_dsr", r.dsr.heldout_dsr},
                          {"heldout_samples", r.dsr.heldout_samples}, {"d_sp", r.dsp.d_sp},
                          {"mean_edge", r.dsp.mean_edge}, {"d_sp_scale_free", r.dsp.d_sp_scale_free},
-                         {"d_sp_samples", r.dsp.samples}, {"per_skill", per_skill}});
+                         {"d_sp_samples", r.dsp.samples}, {"d_sp_numerics_safe", r.dsp.d_sp_numerics_safe},
+                         {"d_sp_numerics_reference", r.dsp.d_sp_numerics_reference},
+                         {"collapsed_share", r.dsp.collapsed_share}, {"pair_problems", r.dsp.pair_problems},
+                         {"per_skill", per_skill}});
   }
   j["methods"] = json::array();
   for (const MethodSummary& m : summary.methods)
@@ -668,7 +704,10 @@ std::string evaluation_json(const std::vector<RunEvaluation>& runs, const Evalua
                             {"dsr", mean_std_json(m.dsr)}, {"heldout_accuracy", mean_std_json(m.heldout_accuracy)},
                             {"d_sp", mean_std_json(m.d_sp)}, {"d_sp_normalised", mean_std_json(m.d_sp_normalised)},
                             {"mean_edge", mean_std_json(m.mean_edge)},
-                            {"d_sp_scale_free", mean_std_json(m.d_sp_scale_free)}});
+                            {"d_sp_scale_free", mean_std_json(m.d_sp_scale_free)},
+                            {"d_sp_numerics_safe", mean_std_json(m.d_sp_numerics_safe)},
+                            {"d_sp_numerics_reference", mean_std_json(m.d_sp_numerics_reference)},
+                            {"collapsed_share", mean_std_json(m.collapsed_share)}});
   j["d_sp_reference"] = summary.d_sp_reference;
   j["reference_method"] = summary.reference_method;
   return j.dump(2) + "\n";

@@ -43,7 +43,8 @@ double distance(const float* a, const float* b, int dim) {
 }  // namespace
 
 void sliced_transport_costs(std::span<const float> source, int D, std::span<const float> target, int T_prime,
-                            int dim, std::span<const double> directions, std::span<double> cost) {
+                            int dim, std::span<const double> directions, std::span<double> cost,
+                            SlicedCostOrder order) {
   if (D < 1 || T_prime < 1 || dim < 1 || directions.empty() || directions.size() % static_cast<std::size_t>(dim) != 0 ||
       source.size() != static_cast<std::size_t>(D) * static_cast<std::size_t>(dim) ||
       target.size() != static_cast<std::size_t>(T_prime) * static_cast<std::size_t>(dim) ||
@@ -52,7 +53,7 @@ void sliced_transport_costs(std::span<const float> source, int D, std::span<cons
                                 std::to_string(T_prime) + ", dim " + std::to_string(dim) + ")");
   const int M = static_cast<int>(directions.size() / static_cast<std::size_t>(dim));
   std::fill(cost.begin(), cost.end(), 0.0);
-  std::vector<double> ps, pt;
+  std::vector<double> ps, pt, own(static_cast<std::size_t>(D));
   // Integer masses: source rank r spans [r T', (r+1) T'), target rank q spans [q D, (q+1) D)
   // of the D T' total, so the overlaps are exact.
   const long long mass_s = T_prime, mass_t = D;
@@ -60,6 +61,7 @@ void sliced_transport_costs(std::span<const float> source, int D, std::span<cons
     const double* v = directions.data() + static_cast<std::size_t>(m) * static_cast<std::size_t>(dim);
     const auto os = order_by_projection(source, D, dim, v, ps);
     const auto ot = order_by_projection(target, T_prime, dim, v, pt);
+    std::fill(own.begin(), own.end(), 0.0);
     int r = 0, q = 0;
     long long pos = 0;  // mass transported so far
     while (r < D && q < T_prime) {
@@ -67,12 +69,16 @@ void sliced_transport_costs(std::span<const float> source, int D, std::span<cons
       const long long end = std::min(end_s, end_t);
       const int i = os[static_cast<std::size_t>(r)], j = ot[static_cast<std::size_t>(q)];
       const double w = double(end - pos) / double(mass_s);
-      cost[static_cast<std::size_t>(i)] +=
+      own[static_cast<std::size_t>(i)] +=
           w * distance(source.data() + static_cast<std::size_t>(i * dim), target.data() + static_cast<std::size_t>(j * dim), dim);
       pos = end;
       if (end == end_s) ++r;
       if (end == end_t) ++q;
     }
+    for (std::size_t i = 0; i < static_cast<std::size_t>(D); ++i)
+      cost[i] += order == SlicedCostOrder::Aligned
+                     ? own[i]
+                     : own[static_cast<std::size_t>(os[static_cast<std::size_t>(os[i])])];
   }
   for (auto& c : cost) c /= double(M);
 }

@@ -13,10 +13,18 @@
 
 namespace spd::url {
 
+// Where each direction's costs go. Aligned: cost[i] is source point i's own cost. Gather: the
+// reference's batched estimator, which returns its costs in projected order through a gather
+// with the sort order instead of its inverse, so point i receives the cost of point
+// order[order[i]] (order[r]: the point of rank r along that direction). A permutation per
+// direction: the sum over points, hence the nearest skill, is the same either way.
+enum class SlicedCostOrder { Aligned, Gather };
+
 // source: D x dim, target: T' x dim, directions: M x dim unit rows (all row-major).
 // Writes cost[i] for the source points in their given order (not in projected order).
 void sliced_transport_costs(std::span<const float> source, int D, std::span<const float> target, int T_prime,
-                            int dim, std::span<const double> directions, std::span<double> cost);
+                            int dim, std::span<const double> directions, std::span<double> cost,
+                            SlicedCostOrder order = SlicedCostOrder::Aligned);
 
 // M directions ~ N(0, I_dim) / ||.||, row-major (redrawn in the null event of a zero draw).
 std::vector<double> random_unit_directions(std::mt19937_64& rng, int M, int dim);

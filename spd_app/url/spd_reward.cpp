@@ -17,9 +17,11 @@ gwot::GraphSetOptions spd_graph_set_options(const UrlConfig& c) {
   o.gw.inner_iter = c.gw_inner_iterations;
   o.gw.outer_tol = c.gw_outer_tol;
   o.gw.inner_tol = c.gw_inner_tol;
-  // PerProblem stopping and Safe numerics stay (gwot's defaults): a reward then depends only on
-  // its own pair of graphs, not on which other problems share the batch, and an underflowing
-  // kernel is re-solved instead of yielding a value of 0.
+  // Safe numerics and per-problem stopping are the defaults: a reward then depends only on its
+  // own pair of graphs, and a pair of large graphs gets its GW value instead of the reference's
+  // collapsed 0 (docs/unsupervised-rewards.md, "GW numerics").
+  o.gw.numerics = c.gw_numerics == GwNumerics::Reference ? gwot::BatchedNumerics::Reference : gwot::BatchedNumerics::Safe;
+  o.gw.stopping = c.gw_stopping == GwStopping::BatchWide ? gwot::BatchedStopping::BatchWide : gwot::BatchedStopping::PerProblem;
   o.optimal_matching = !c.no_match;
   if (c.suboptimal_outer_iterations > 0) {
     o.matching_gw = o.gw;
@@ -54,6 +56,7 @@ SpdReward::SpdReward(const UrlConfig& config, int nodes, SynergyFunction zeta)
 
 void SpdReward::observe(int skill, std::span<const float> positions) {
   zeta_(positions, nodes_, graph_);
+  if (config_.graph_scale == GraphScale::MeanDistance) divide_by_mean_distance(graph_, nodes_);
   caches_.push(skill, graph_);
 }
 
@@ -73,6 +76,7 @@ RewardInfo SpdReward::segment_rewards(int skill, const SegmentView& segment, std
     if (k != skill && caches_.size(k) < B) return info;
 
   segment_graphs(zeta_, segment, current_);
+  if (config_.graph_scale == GraphScale::MeanDistance) divide_by_mean_distance(current_, nodes_);
   current_gw_.assign(current_.begin(), current_.end());
   const auto n = static_cast<gwot::Index>(nodes_);
   targets_gw_.resize(static_cast<std::size_t>(config_.skills - 1));

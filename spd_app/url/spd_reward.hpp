@@ -4,7 +4,8 @@
 // pairwise GW values d_gw[k, t, b] (proximal solver), optimal injective matching rho_k by
 // rectangular assignment, S_k = sum_t d_gw[k, t, rho_k(t)], k* = argmin_k S_k, and
 // r_t = beta_r d_gw[k*, t, rho_k*(t)]. Ablations: sparse return, identity matching,
-// a matching from a solver with fewer outer iterations, root GW values (see
+// a matching from a solver with fewer outer iterations, root GW values. Options: the
+// reference's GW numerics and batch-wide stopping, graphs divided by their mean distance (see
 // docs/unsupervised-rewards.md).
 #include <iosfwd>
 #include <random>

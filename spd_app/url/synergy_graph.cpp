@@ -1,6 +1,7 @@
 #include "url/synergy_graph.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -33,6 +34,27 @@ void segment_graphs(const SynergyFunction& zeta, const SegmentView& segment, std
   for (std::size_t t = 0; t < static_cast<std::size_t>(segment.steps); ++t)
     zeta(std::span<const float>(segment.positions + t * 2 * n, 2 * n), segment.nodes,
          std::span<float>(out.data() + t * n * n, n * n));
+}
+
+double divide_by_mean_distance(std::span<float> graphs, int nodes) {
+  const auto n = static_cast<std::size_t>(nodes);
+  if (nodes < 1 || graphs.size() % (n * n) != 0)
+    throw std::invalid_argument("divide_by_mean_distance: " + std::to_string(graphs.size()) +
+                                " weights are not a whole number of graphs of " + std::to_string(nodes) + " nodes");
+  const std::size_t per_graph = n * n;
+  double mean_sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t at = 0; at < graphs.size(); at += per_graph, ++count) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j)
+        if (i != j) sum += graphs[at + i * n + j];
+    const double mean = n > 1 ? sum / double(n * (n - 1)) : 0.0;
+    mean_sum += mean;
+    if (mean > 0.0)
+      for (std::size_t e = 0; e < per_graph; ++e) graphs[at + e] = float(graphs[at + e] / mean);
+  }
+  return count > 0 ? mean_sum / double(count) : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace spd::url

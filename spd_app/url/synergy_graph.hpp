@@ -22,4 +22,10 @@ void euclidean_synergy(std::span<const float> positions, int nodes, std::span<fl
 // The graphs of every step of a segment, steps x nodes x nodes floats (overwrites out).
 void segment_graphs(const SynergyFunction& zeta, const SegmentView& segment, std::vector<float>& out);
 
+// Divides each graph of `graphs` (a whole number of nodes x nodes blocks) by its own mean
+// off-diagonal weight, so that graphs of one shape at different sizes become equal (a graph whose
+// weights are all 0 is left as it is). Returns the mean over the graphs of that mean weight
+// (NaN when there is no graph). Used by url.graph_scale = mean_distance and the scale-free d_sp.
+double divide_by_mean_distance(std::span<float> graphs, int nodes);
+
 }  // namespace spd::url

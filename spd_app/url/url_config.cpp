@@ -27,6 +27,14 @@ std::string UrlConfig::validate() const {
   if (target_sampling != TargetSampling::Recent && target_sampling != TargetSampling::Uniform)
     return "url.target_sampling is not one of recent, uniform";
   if (gw_value != GwValue::Squared && gw_value != GwValue::Root) return "url.gw_value is not one of squared, root";
+  if (gw_numerics != GwNumerics::Safe && gw_numerics != GwNumerics::Reference)
+    return "url.gw_numerics is not one of safe, reference";
+  if (gw_stopping != GwStopping::PerProblem && gw_stopping != GwStopping::BatchWide)
+    return "url.gw_stopping is not one of per_problem, batch_wide";
+  if (graph_scale != GraphScale::None && graph_scale != GraphScale::MeanDistance)
+    return "url.graph_scale is not one of none, mean_distance";
+  if (wurl_rewards != WurlRewards::Aligned && wurl_rewards != WurlRewards::Reference)
+    return "url.wurl_rewards is not one of aligned, reference";
   if (diayn_reward != DiaynReward::Floored && diayn_reward != DiaynReward::Paper)
     return "url.diayn_reward is not one of floored, paper";
   if (skills < 2) return "url.skills must be >= 2 (each skill is compared with the others), got " + std::to_string(skills);

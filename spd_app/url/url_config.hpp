@@ -10,6 +10,13 @@ enum class SkillOrder { RoundRobin, Random };        // which skill plays the ne
 enum class TargetSampling { Recent, Uniform };       // the target batch of another skill
 enum class GwValue { Squared, Root };                 // d_gw as the reference (squared) or its root
 enum class DiaynReward { Floored, Paper };            // max(log q, 10 log(1/Z)) or log q - log p(z)
+// SPD's GW solver numerics: gwot's safe exp and log-domain re-solve, or the reference's plain exp
+// with +1e-10 guards, under which pairs of large graphs collapse to d_gw = 0
+// (docs/unsupervised-rewards.md, "GW numerics").
+enum class GwNumerics { Safe, Reference };
+enum class GwStopping { PerProblem, BatchWide };      // each GW problem stops alone, or the batch together
+enum class WurlRewards { Aligned, Reference };        // per-step WURL costs in step order, or the reference's gather order
+enum class GraphScale { None, MeanDistance };         // SPD graphs as they are, or divided by their mean distance
 
 struct UrlConfig {
   Algorithm algorithm = Algorithm::Spd;
@@ -31,6 +38,11 @@ struct UrlConfig {
   bool no_match = false;              // rho(t) = t instead of the optimal matching
   int suboptimal_outer_iterations = 0;  // > 0: matching computed with this many outer iterations
   GwValue gw_value = GwValue::Squared;
+  GwNumerics gw_numerics = GwNumerics::Safe;
+  GwStopping gw_stopping = GwStopping::PerProblem;
+  // Beyond the paper: each synergy graph divided by its mean off-diagonal distance before GW, so
+  // the reward measures the shape of a formation and not its size.
+  GraphScale graph_scale = GraphScale::None;
   // DIAYN
   DiaynReward diayn_reward = DiaynReward::Floored;
   int disc_hidden = 256;
@@ -38,6 +50,7 @@ struct UrlConfig {
   int disc_batch = 200;
   // WURL
   int wurl_projections = 5;
+  WurlRewards wurl_rewards = WurlRewards::Aligned;
   std::string validate() const;       // empty when valid, else a message naming the key
 };
 

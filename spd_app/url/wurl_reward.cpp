@@ -53,7 +53,9 @@ RewardInfo WurlReward::segment_rewards(int skill, const SegmentView& segment, st
     const auto dirs = random_unit_directions(rng, config_.wurl_projections, dim);
     auto& c = costs_[static_cast<std::size_t>(k)];
     c.assign(static_cast<std::size_t>(T), 0.0);
-    sliced_transport_costs(source, T, target_, B, dim, dirs, c);
+    sliced_transport_costs(source, T, target_, B, dim, dirs, c,
+                           config_.wurl_rewards == WurlRewards::Reference ? SlicedCostOrder::Gather
+                                                                          : SlicedCostOrder::Aligned);
     double s = 0.0;
     for (const double x : c) s += x;
     if (s < best_sum) {

@@ -18,6 +18,7 @@
 
 #include "temp_dir.hpp"
 #include "cli/config.hpp"
+#include "url/spd_reward.hpp"
 
 namespace fs = std::filesystem;
 using namespace spd::cli;
@@ -100,12 +101,12 @@ TEST_CASE("cli: the registry has one key per field and each key writes only its 
     CHECK(find_key(k.name) == &k);
   }
   // RunConfig 9 fields, EnvSelection 2, MpeTagConfig 7, QmixConfig 23 (adam_*/rmsprop_* count singly),
-  // UrlConfig 23 (gw_outer_tol/gw_inner_tol count singly), FinetuneConfig 9, FootballConfig 7.
+  // UrlConfig 27 (gw_outer_tol/gw_inner_tol count singly), FinetuneConfig 9, FootballConfig 7.
   CHECK(per_section["run"] == 9);
   CHECK(per_section["env"] == 2);
   CHECK(per_section["mpe"] == 7);
   CHECK(per_section["qmix"] == 23);
-  CHECK(per_section["url"] == 23);
+  CHECK(per_section["url"] == 27);
   CHECK(per_section["finetune"] == 9);
   CHECK(per_section["football"] == 7);
   CHECK(per_section.size() == 7);
@@ -130,7 +131,28 @@ TEST_CASE("cli: url keys hold UrlConfig, enums as words, and round trip through 
   CHECK(type_label(*find_key("url.target_sampling")) == "recent|uniform");
   CHECK(type_label(*find_key("url.gw_value")) == "squared|root");
   CHECK(type_label(*find_key("url.diayn_reward")) == "floored|paper");
+  CHECK(type_label(*find_key("url.gw_numerics")) == "safe|reference");
+  CHECK(type_label(*find_key("url.gw_stopping")) == "per_problem|batch_wide");
+  CHECK(type_label(*find_key("url.graph_scale")) == "none|mean_distance");
+  CHECK(type_label(*find_key("url.wurl_rewards")) == "aligned|reference");
+  CHECK(format_value(find_key("url.gw_numerics")->get(defaults)) == "safe");
+  CHECK(format_value(find_key("url.gw_stopping")->get(defaults)) == "per_problem");
+  CHECK(format_value(find_key("url.graph_scale")->get(defaults)) == "none");
+  CHECK(format_value(find_key("url.wurl_rewards")->get(defaults)) == "aligned");
   CHECK(find_key("url.t_start")->type == KeyType::Int64);
+  const AppConfig n = with_overrides({"url.gw_numerics=reference", "url.gw_stopping=batch_wide",
+                                      "url.graph_scale=mean_distance", "url.wurl_rewards=reference"});
+  CHECK(n.url.gw_numerics == spd::url::GwNumerics::Reference);
+  CHECK(n.url.gw_stopping == spd::url::GwStopping::BatchWide);
+  CHECK(n.url.graph_scale == spd::url::GraphScale::MeanDistance);
+  CHECK(n.url.wurl_rewards == spd::url::WurlRewards::Reference);
+  // The keys reach the solver options of the reward.
+  const gwot::GraphSetOptions so = spd::url::spd_graph_set_options(n.url);
+  CHECK(so.gw.numerics == gwot::BatchedNumerics::Reference);
+  CHECK(so.gw.stopping == gwot::BatchedStopping::BatchWide);
+  CHECK(spd::url::spd_graph_set_options(defaults.url).gw.numerics == gwot::BatchedNumerics::Safe);
+  CHECK(spd::url::spd_graph_set_options(defaults.url).gw.stopping == gwot::BatchedStopping::PerProblem);
+  CHECK(override_error("url.gw_numerics=exact") == "url.gw_numerics: expected one of safe|reference, got 'exact'");
 
   const AppConfig c = with_overrides({"url.algorithm=diayn", "url.skills=4", "url.skill_order=random",
                                       "url.target_sampling=uniform", "url.diayn_reward=paper", "url.t_start=123",
@@ -477,6 +499,14 @@ TEST_CASE("cli: every named configuration in configs/ loads and is valid") {
     CAPTURE(entry.path().string());
     const AppConfig c = resolve_config(read_config_file(entry.path()));
     CHECK(c.validate() == "");
+    // The paper's configurations and the Table 1 preset compute what the reference computes
+    // (docs/unsupervised-rewards.md, "GW numerics"); the main job's quick one keeps the defaults.
+    const std::string name = entry.path().filename().string();
+    if (name.find("pretrain_paper") != std::string::npos || name == "mpe_pretrain_reduced.toml") {
+      CHECK(c.url.gw_numerics == spd::url::GwNumerics::Reference);
+      CHECK(c.url.wurl_rewards == spd::url::WurlRewards::Reference);
+      CHECK(c.url.graph_scale == spd::url::GraphScale::None);
+    }
     ++files;
   }
   CHECK(files >= 5);

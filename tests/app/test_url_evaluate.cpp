@@ -231,6 +231,41 @@ TEST_CASE("url: d_sp is zero for identical graph distributions and positive othe
   CHECK_THROWS_AS(synergy_pattern_discrepancy(few, o), std::invalid_argument);  // 5 < 8 samples
 }
 
+TEST_CASE("url: d_sp under both numerics on the same draws, and the pairs the reference's numerics collapse") {
+  const std::vector<float> base{0.0f, 0.0f, 1.0f, 0.2f, 0.3f, 1.4f, -0.8f, 0.9f};
+  auto skills_at = [&](float s0, float s1) {
+    return synthetic(2, 2, 10, 4, 4, [&, s0, s1](int z, std::mt19937_64& rng, std::vector<float>& p) {
+      rigid_copy(base, rng, p);
+      for (float& v : p) v *= z == 0 ? s0 : s1;
+    });
+  };
+  DspOptions safe;
+  safe.repeats = 4;
+  safe.samples = 8;
+  DspOptions ref = safe;
+  ref.set.gw.numerics = gwot::BatchedNumerics::Reference;
+  SUBCASE("a compact and a spread skill: the reference reports about 0 for them") {
+    const EvaluationData d = skills_at(1.0f, 4.0f);
+    const DspResult s = synergy_pattern_discrepancy(d, safe), r = synergy_pattern_discrepancy(d, ref);
+    CHECK(s.d_sp == s.d_sp_numerics_safe);
+    CHECK(r.d_sp == r.d_sp_numerics_reference);
+    CHECK(r.d_sp_numerics_safe == s.d_sp);            // the same draws, whichever is the headline
+    CHECK(r.d_sp_numerics_reference == s.d_sp_numerics_reference);
+    CHECK(s.d_sp > 1.0);
+    CHECK(r.d_sp < 1e-6);
+    CHECK(s.collapsed_share == r.collapsed_share);
+    CHECK(s.collapsed_share == 1.0);                  // every cross-skill pair collapses
+    CHECK(s.pair_problems == 2 * 4 * 8 * 8);          // skills x draws x samples^2 (one other skill)
+    CHECK(r.d_sp_scale_free == s.d_sp_scale_free);    // the scale-free d_sp is always Safe
+  }
+  SUBCASE("two compact skills: nothing collapses and the numerics agree") {
+    const EvaluationData d = skills_at(1.0f, 1.2f);
+    const DspResult s = synergy_pattern_discrepancy(d, safe);
+    CHECK(s.collapsed_share == 0.0);
+    CHECK(s.d_sp_numerics_reference == doctest::Approx(s.d_sp).epsilon(0.05));
+  }
+}
+
 TEST_CASE("url: aggregation is mean +- population std per method, d_sp normalised by the largest mean") {
   const double v[] = {1.0, 3.0};
   const MeanStd m = mean_std(v);
@@ -276,15 +311,25 @@ TEST_CASE("url: the Markdown and JSON reports") {
   runs[0].dsp.d_sp_scale_free = 0.25;
   runs[1].dsp.d_sp_scale_free = 0.75;
   runs[2].dsp.d_sp_scale_free = 0.25;
+  for (RunEvaluation& r : runs) {  // Safe d_sp is the d_sp (the default numerics), reference a tenth
+    r.dsp.d_sp_numerics_safe = r.dsp.d_sp;
+    r.dsp.d_sp_numerics_reference = 0.1 * r.dsp.d_sp;
+  }
+  runs[0].dsp.collapsed_share = 0.2;
+  runs[1].dsp.collapsed_share = 0.4;
+  runs[2].dsp.collapsed_share = 0.05;
   const EvaluationSummary s = summarise_runs(runs);
   const EvaluateOptions o;
   const std::string md = evaluation_markdown(runs, s, o);
   CHECK(md.find("| method | runs | seeds | DSR | held-out accuracy | d_sp | normalised d_sp | mean node distance | "
-                "scale-free d_sp |\n|---|---|---|---|---|---|---|---|---|\n") != std::string::npos);
-  CHECK(md.find("| spd | 2 | 1, 2 | 0.800 ± 0.100 | 0.900 ± 0.100 | 5 ± 1 | 1.000 ± 0.200 | 2 ± 0.5 | 0.5 ± 0.25 |\n") !=
-        std::string::npos);
-  CHECK(md.find("| wurl | 1 | 3 | 0.500 ± 0.000 | n/a | 2.5 ± 0 | 0.500 ± 0.000 | 1 ± 0 | 0.25 ± 0 |\n") !=
-        std::string::npos);
+                "scale-free d_sp | d_sp safe | d_sp reference | collapsed pairs |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|---|\n") != std::string::npos);
+  CHECK(md.find("| spd | 2 | 1, 2 | 0.800 ± 0.100 | 0.900 ± 0.100 | 5 ± 1 | 1.000 ± 0.200 | 2 ± 0.5 | 0.5 ± 0.25 | "
+                "5 ± 1 | 0.5 ± 0.1 | 30.0 ± 10.0 % |\n") != std::string::npos);
+  CHECK(md.find("| wurl | 1 | 3 | 0.500 ± 0.000 | n/a | 2.5 ± 0 | 0.500 ± 0.000 | 1 ± 0 | 0.25 ± 0 | 2.5 ± 0 | "
+                "0.25 ± 0 | 5.0 ± 0.0 % |\n") != std::string::npos);
+  CHECK(md.find("| 4 | 4 | 0.4 | 20.0 % |\n") != std::string::npos);  // the run row's d_sp, safe, reference, collapsed
+  CHECK(md.find("safe numerics, per_problem stopping") != std::string::npos);
   CHECK(md.find("runs/a\\|b") != std::string::npos);  // a '|' in a path does not split the cell
   CHECK(md.find("held-out") != std::string::npos);
   CHECK(md.find("80 % of each skill's episodes") != std::string::npos);  // the split is said
@@ -308,6 +353,20 @@ TEST_CASE("url: the Markdown and JSON reports") {
   CHECK(j["methods"][1]["d_sp"]["mean"] == 6.0);
   CHECK(j["d_sp_reference"] == 6.0);
   CHECK(j["settings"]["d_sp"]["samples"] == 25);
+  CHECK(j["settings"]["d_sp"]["gw"]["numerics"] == "safe");
+  CHECK(j["settings"]["d_sp"]["gw"]["stopping"] == "per_problem");
+  CHECK(j["runs"][0]["d_sp_numerics_reference"] == doctest::Approx(0.4));
+  CHECK(j["runs"][1]["collapsed_share"] == 0.4);
+  CHECK(j["methods"][0]["collapsed_share"]["mean"] == doctest::Approx(0.2));  // "spd (x)": runs[0] alone
+  CHECK(j["methods"][1]["d_sp_numerics_safe"]["mean"] == 6.0);
+
+  EvaluateOptions ro;
+  ro.dsp.set.gw.numerics = gwot::BatchedNumerics::Reference;
+  ro.dsp.set.gw.stopping = gwot::BatchedStopping::BatchWide;
+  CHECK(evaluation_markdown(runs, s, ro).find("reference numerics, batch_wide stopping") != std::string::npos);
+  const nlohmann::json rj = nlohmann::json::parse(evaluation_json(runs, s, ro));
+  CHECK(rj["settings"]["d_sp"]["gw"]["numerics"] == "reference");
+  CHECK(rj["settings"]["d_sp"]["gw"]["stopping"] == "batch_wide");
   CHECK(j["settings"]["dsr"]["heldout_split"] == "by episode, per skill");
 }
 
@@ -385,6 +444,26 @@ TEST_CASE("url: spd_app evaluate writes the reports and refuses bad runs") {
   CHECK(text.find("| diayn (x) | 1 | 5 |") != std::string::npos);
   CHECK(nlohmann::json::parse(slurp(json))["runs"].size() == 2);
   CHECK(err.find("evaluate " + (tmp.path / "a").string() + " (diayn, 2 skills, seed 5)") != std::string::npos);
+  const nlohmann::json safe = nlohmann::json::parse(slurp(json));
+  CHECK(safe["settings"]["d_sp"]["gw"]["numerics"] == "safe");
+
+  // --gw-numerics and --gw-stopping reach the solver: the headline d_sp is the reference column.
+  CHECK(run_exe("evaluate " + (tmp.path / "a").string() + quick + " --gw-numerics reference --force --json " +
+                    json.string(),
+                &err) == 0);
+  const nlohmann::json ref = nlohmann::json::parse(slurp(json));
+  CHECK(ref["settings"]["d_sp"]["gw"]["numerics"] == "reference");
+  CHECK(ref["runs"][0]["d_sp"] == ref["runs"][0]["d_sp_numerics_reference"]);
+  CHECK(safe["runs"][0]["d_sp"] == safe["runs"][0]["d_sp_numerics_safe"]);
+  CHECK(ref["runs"][0]["d_sp_numerics_safe"] == safe["runs"][0]["d_sp_numerics_safe"]);  // same draws
+  CHECK(run_exe("evaluate " + (tmp.path / "a").string() + quick + " --gw-stopping batch_wide --force --json " +
+                    json.string(),
+                &err) == 0);
+  const nlohmann::json wide = nlohmann::json::parse(slurp(json));
+  CHECK(wide["settings"]["d_sp"]["gw"]["stopping"] == "batch_wide");
+  CHECK(wide["runs"][0]["d_sp"] != safe["runs"][0]["d_sp"]);  // the batch's slowest problem decides
+  CHECK(run_exe("evaluate " + (tmp.path / "a").string() + " --gw-numerics exact", &err) == 2);
+  CHECK(err.find("--gw-numerics") != std::string::npos);
 
   CHECK(run_exe("evaluate " + (tmp.path / "a").string() + quick + " --out " + md.string(), &err) == 2);
   CHECK(err.find("exists; use --force") != std::string::npos);

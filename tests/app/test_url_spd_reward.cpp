@@ -13,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "../reference_gw.hpp"
 #include "url/spd_reward.hpp"
 #include "url/synergy_graph.hpp"
 
@@ -111,28 +112,19 @@ Graph graph_of(const float* pos, int n) {
   return Graph(g.begin(), g.end());
 }
 
-// current: T graphs; targets[skill]: B graphs each (empty for the current skill).
-Brute brute_force_graphs(const std::vector<Graph>& current, const std::vector<std::vector<Graph>>& targets, int n,
-                         const UrlConfig& c) {
-  const int T = int(current.size());
-  auto gw = [&](const Graph& x, const Graph& y, int outer) {
-    const double v = direct_gw(x, y, n, c.gw_beta, outer, c.gw_inner_iterations, c.gw_outer_tol, c.gw_inner_tol);
-    return c.gw_value == GwValue::Root ? std::sqrt(std::max(v, 0.0)) : v;
-  };
+using Costs = std::vector<std::vector<double>>;  // T x B GW values of one other skill
+
+// The matching, k* and rewards by exhaustive search from the GW values: costs[skill] (empty for
+// the current skill) and the values the matching is computed on (the same unless sub-optimal).
+Brute brute_force_costs(const std::vector<Costs>& costs, const std::vector<Costs>& matching_costs, int T,
+                        const UrlConfig& c) {
   Brute out;
   double best = std::numeric_limits<double>::infinity(), best_opt = best;
-  for (std::size_t k = 0; k < targets.size(); ++k) {
-    if (targets[k].empty()) continue;
-    const int B = int(targets[k].size());
-    std::vector<std::vector<double>> D(sz(T), std::vector<double>(sz(B))), Dm = D;
-    for (int t = 0; t < T; ++t)
-      for (int b = 0; b < B; ++b) {
-        const Graph& x = current[sz(t)];
-        const Graph& y = targets[k][sz(b)];
-        D[sz(t)][sz(b)] = gw(x, y, c.gw_outer_iterations);
-        Dm[sz(t)][sz(b)] =
-            c.suboptimal_outer_iterations > 0 ? gw(x, y, c.suboptimal_outer_iterations) : D[sz(t)][sz(b)];
-      }
+  for (std::size_t k = 0; k < costs.size(); ++k) {
+    if (costs[k].empty()) continue;
+    const Costs& D = costs[k];
+    const Costs& Dm = matching_costs[k];
+    const int B = int(D.front().size());
     // Every injective map of the T steps into the B graphs: the first T entries of every
     // permutation of the columns.
     std::vector<int> cols(sz(B));
@@ -168,6 +160,35 @@ Brute brute_force_graphs(const std::vector<Graph>& current, const std::vector<st
     out.rewards.back() = best;
   }
   return out;
+}
+
+// current: T graphs; targets[skill]: B graphs each (empty for the current skill); every GW
+// value from direct_gw (Safe numerics, per-problem stopping).
+Brute brute_force_graphs(const std::vector<Graph>& current, const std::vector<std::vector<Graph>>& targets, int n,
+                         const UrlConfig& c) {
+  const int T = int(current.size());
+  auto gw = [&](const Graph& x, const Graph& y, int outer) {
+    const double v = direct_gw(x, y, n, c.gw_beta, outer, c.gw_inner_iterations, c.gw_outer_tol, c.gw_inner_tol);
+    return c.gw_value == GwValue::Root ? std::sqrt(std::max(v, 0.0)) : v;
+  };
+  std::vector<Costs> costs(targets.size()), matching_costs(targets.size());
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    if (targets[k].empty()) continue;
+    const int B = int(targets[k].size());
+    Costs& D = costs[k];
+    Costs& Dm = matching_costs[k];
+    D.assign(sz(T), std::vector<double>(sz(B)));
+    Dm = D;
+    for (int t = 0; t < T; ++t)
+      for (int b = 0; b < B; ++b) {
+        const Graph& x = current[sz(t)];
+        const Graph& y = targets[k][sz(b)];
+        D[sz(t)][sz(b)] = gw(x, y, c.gw_outer_iterations);
+        Dm[sz(t)][sz(b)] =
+            c.suboptimal_outer_iterations > 0 ? gw(x, y, c.suboptimal_outer_iterations) : D[sz(t)][sz(b)];
+      }
+  }
+  return brute_force_costs(costs, matching_costs, T, c);
 }
 
 std::vector<Graph> graphs_of(const std::vector<float>& pos, int n) {
@@ -469,4 +490,147 @@ TEST_CASE("url: SPD checkpoints restore the caches; uniform targets are fixed by
   std::stringstream s2;
   a.save(s2);
   CHECK_THROWS_AS(wrong.load(s2), std::runtime_error);
+}
+
+namespace {
+
+// Positions whose graphs mix compact (scale 0.5) and spread (scale 2.5) formations, so that
+// under the reference's numerics some pairs collapse to 0 and others do not.
+std::vector<float> mixed_positions(std::mt19937_64& rng, int steps, int n) {
+  std::vector<float> p;
+  std::bernoulli_distribution spread(0.5);
+  for (int t = 0; t < steps; ++t) {
+    const auto one = random_positions(rng, 1, n, spread(rng) ? 2.5 : 0.5);
+    p.insert(p.end(), one.begin(), one.end());
+  }
+  return p;
+}
+
+// The reference's rewards: every (t, k, b) problem of the segment in ONE batch-wide solve of
+// the plain transcription (tests/reference_gw.hpp), then the exhaustive matching. per_problem:
+// each problem solved alone instead (what per-problem stopping computes).
+Brute reference_rewards(const std::vector<float>& segment, const std::vector<std::vector<float>>& targets, int n,
+                        const UrlConfig& c, bool per_problem) {
+  const auto cur = graphs_of(segment, n);
+  std::vector<std::vector<Graph>> tg;
+  for (const auto& x : targets) tg.push_back(graphs_of(x, n));
+  std::vector<gwot_test::RefProblem> problems;
+  for (std::size_t k = 0; k < tg.size(); ++k)
+    for (const Graph& x : cur)
+      for (const Graph& y : tg[k]) problems.push_back({x.data(), y.data()});
+  gwot::BatchedGWOptions o;
+  o.beta = c.gw_beta;
+  o.outer_iter = c.gw_outer_iterations;
+  o.inner_iter = c.gw_inner_iterations;
+  o.outer_tol = c.gw_outer_tol;
+  o.inner_tol = c.gw_inner_tol;
+  std::vector<double> values;
+  if (per_problem) {
+    for (const auto& pr : problems) values.push_back(gwot_test::reference_batch({pr}, n, n, o)[0]);
+  } else {
+    values = gwot_test::reference_batch(problems, n, n, o);
+  }
+  std::vector<Costs> costs(tg.size());
+  std::size_t at = 0;
+  for (std::size_t k = 0; k < tg.size(); ++k)
+    for (std::size_t t = 0; t < cur.size() && !tg[k].empty(); ++t) {
+      if (t == 0) costs[k].assign(cur.size(), std::vector<double>(tg[k].size()));
+      for (std::size_t b = 0; b < tg[k].size(); ++b) costs[k][t][b] = values[at++];
+    }
+  return brute_force_costs(costs, costs, int(cur.size()), c);
+}
+
+}  // namespace
+
+TEST_CASE("url: under url.gw_numerics = reference the rewards are the reference algorithm's, collapsed pairs included") {
+  int collapsed = 0, differ = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    CAPTURE(seed);
+    std::mt19937_64 rng(100 + seed);
+    const int n = 4, B = 3, z = int(seed % 3);
+    UrlConfig c = tiny_config(3, B);
+    c.gw_numerics = GwNumerics::Reference;
+    std::vector<std::vector<float>> history(3);
+    for (int k = 0; k < 3; ++k) history[sz(k)] = mixed_positions(rng, k == z ? 1 : B, n);
+    const auto segment = mixed_positions(rng, B, n);
+    const auto targets = last_b(history, B, n, z);
+    for (const auto stopping : {GwStopping::BatchWide, GwStopping::PerProblem}) {
+      CAPTURE(int(stopping));
+      c.gw_stopping = stopping;
+      const auto o = run(c, n, z, segment, history);
+      const auto ref = reference_rewards(segment, targets, n, c, stopping == GwStopping::PerProblem);
+      check_against(o, ref, c.beta_r, 1e-7);
+      CHECK(o.info.d_sp == doctest::Approx(ref.d_sp).epsilon(1e-6).scale(1e-9));
+      // The other stopping rule's values are not these: the key reaches the solver.
+      const auto other = reference_rewards(segment, targets, n, c, stopping != GwStopping::PerProblem);
+      for (const auto& row : o.reward->last_result().costs)
+        for (Eigen::Index e = 0; e < row.size(); ++e) collapsed += row.data()[e] < 1e-9;
+      for (std::size_t t = 0; t < ref.rewards.size(); ++t)
+        differ += std::abs(other.rewards[t] - ref.rewards[t]) > 1e-6 * (1.0 + std::abs(ref.rewards[t]));
+    }
+    // Safe numerics on the same data give other values (the key reaches the solver).
+    c.gw_numerics = GwNumerics::Safe;
+    c.gw_stopping = GwStopping::PerProblem;
+    const auto safe = run(c, n, z, segment, history);
+    check_against(safe, brute_force(segment, targets, n, c), c.beta_r);
+  }
+  CHECK(collapsed > 0);  // the data does exercise the collapse
+  CHECK(differ > 0);     // and the two stopping rules are told apart
+}
+
+TEST_CASE("url: url.gw_numerics decides whether a spread formation earns its GW value or 0") {
+  // Skill 1 holds a unit-square formation, skill 2 a square of side 3: under Safe numerics the
+  // segment (squares of side 0.6) is nearer skill 1; under the reference's, skill 2's graphs
+  // collapse against it (d_gw = 0), so skill 2 is "nearest" and the rewards are 0.
+  const int n = 4, B = 3;
+  auto squares = [](int steps, float side) {
+    std::vector<float> p;
+    for (int t = 0; t < steps; ++t)
+      for (const float v : {0.f, 0.f, side, 0.f, side, side, 0.f, side}) p.push_back(v + 0.01f * float(t));
+    return p;
+  };
+  const std::vector<std::vector<float>> history = {{}, squares(B, 1.0f), squares(B, 3.0f)};
+  UrlConfig c = tiny_config(3, B);
+  const auto safe = run(c, n, 0, squares(B, 0.6f), history);
+  c.gw_numerics = GwNumerics::Reference;
+  const auto ref = run(c, n, 0, squares(B, 0.6f), history);
+  CHECK(safe.info.nearest_skill == 1);
+  CHECK(safe.info.d_sp > 0.1);
+  CHECK(ref.info.nearest_skill == 2);
+  CHECK(ref.info.d_sp < 1e-8);
+  for (const float r : ref.rewards) CHECK(r < 1e-8f);
+}
+
+TEST_CASE("url: url.graph_scale = mean_distance makes the rewards blind to the size of a formation") {
+  std::mt19937_64 rng(77);
+  const int n = 4, B = 3;
+  std::vector<std::vector<float>> history = {{}, random_positions(rng, B, n), random_positions(rng, B, n, 1.7)};
+  const auto segment = random_positions(rng, B, n);
+  auto scaled = [](std::vector<float> p, float f) {
+    for (float& x : p) x *= f;
+    return p;
+  };
+  UrlConfig c = tiny_config(3, B);
+  c.graph_scale = GraphScale::MeanDistance;
+  const auto a = run(c, n, 0, segment, history);
+  const auto b = run(c, n, 0, scaled(segment, 2.5f), {{}, scaled(history[1], 0.4f), scaled(history[2], 3.0f)});
+  REQUIRE(a.info.rewarded);
+  CHECK(a.info.nearest_skill == b.info.nearest_skill);
+  for (std::size_t t = 0; t < a.rewards.size(); ++t) CHECK(b.rewards[t] == doctest::Approx(a.rewards[t]).epsilon(1e-4));
+  // It is the brute force on graphs divided by their mean distance by hand.
+  auto divided = [n](const std::vector<float>& pos) {
+    std::vector<Graph> out;
+    for (Graph g : graphs_of(pos, n)) {
+      std::vector<float> f(g.begin(), g.end());
+      divide_by_mean_distance(f, n);
+      out.emplace_back(f.begin(), f.end());
+    }
+    return out;
+  };
+  const auto t = last_b(history, B, n, 0);
+  check_against(a, brute_force_graphs(divided(segment), {{}, divided(t[1]), divided(t[2])}, n, c), 1.0);
+  // Without it the sizes count.
+  c.graph_scale = GraphScale::None;
+  const auto plain = run(c, n, 0, scaled(segment, 2.5f), {{}, scaled(history[1], 0.4f), scaled(history[2], 3.0f)});
+  CHECK(std::abs(plain.info.d_sp - b.info.d_sp) > 0.1 * b.info.d_sp);
 }

@@ -182,6 +182,53 @@ TEST_CASE("url: a WURL reward belongs to its own step (no permutation by project
   CHECK(rewards[2] > 15.0f);
 }
 
+TEST_CASE("url: url.wurl_rewards = reference puts the costs in the reference's gather order, sums unchanged") {
+  // The segment of "a WURL reward belongs to its own step" with one projection: the reference
+  // gives step i the cost of the step of rank order[order[i]] (order: steps by projection).
+  const int n = 2, dim = 4, B = 4;
+  for (const int M : {1, 5}) {
+    CAPTURE(M);
+    UrlConfig c = wurl_config(2, B);
+    c.wurl_projections = M;
+    std::mt19937_64 rng(5);
+    const auto target = random_points(rng, B, dim);
+    std::vector<float> segment = target;
+    std::swap_ranges(segment.begin(), segment.begin() + dim, segment.begin() + 3 * dim);
+    for (int d = 0; d < dim; ++d) segment[sz(2 * dim + d)] += 20.0f;
+    auto rewards_of = [&](WurlRewards mode, RewardInfo& info) {
+      c.wurl_rewards = mode;
+      WurlReward r(c, n);
+      observe_all(r, 0, target, dim);
+      std::vector<float> rewards(sz(B));
+      std::mt19937_64 g(1);
+      info = r.segment_rewards(1, SegmentView{B, n, segment.data()}, rewards, g);
+      REQUIRE(info.rewarded);
+      return rewards;
+    };
+    RewardInfo ia, ir;
+    const auto aligned = rewards_of(WurlRewards::Aligned, ia), reference = rewards_of(WurlRewards::Reference, ir);
+    CHECK(ia.nearest_skill == ir.nearest_skill);
+    CHECK(ir.pseudo_return == doctest::Approx(ia.pseudo_return).epsilon(1e-6));
+    CHECK(ir.d_sp == doctest::Approx(ia.d_sp).epsilon(1e-12));
+    CHECK(reference != aligned);  // the far step's cost moved to another step
+    if (M == 1) {
+      std::mt19937_64 replay(1);
+      const auto dir = random_unit_directions(replay, 1, dim);
+      std::vector<int> order(sz(B));
+      std::iota(order.begin(), order.end(), 0);
+      auto proj = [&](int i) {
+        double p = 0;
+        for (int d = 0; d < dim; ++d) p += double(segment[sz(i * dim + d)]) * dir[sz(d)];
+        return p;
+      };
+      std::sort(order.begin(), order.end(), [&](int x, int y) { return proj(x) < proj(y); });
+      const auto own = direct_costs(segment, B, target, B, dim, dir);
+      for (int i = 0; i < B; ++i)
+        CHECK(reference[sz(i)] == doctest::Approx(own[sz(order[sz(order[sz(i)])])]).epsilon(1e-6));
+    }
+  }
+}
+
 TEST_CASE("url: WURL declines on short caches, allows T > B, and restores its caches from a checkpoint") {
   const int n = 2, dim = 4, B = 3;
   UrlConfig c = wurl_config(3, B);

@@ -24,8 +24,10 @@
 // Numerical safety: Numerics::Safe (default) shifts L by its row minima before the exp (the
 // shift is absorbed by a) and re-solves any problem whose kernel still under- or overflows in
 // the log domain, so no NaN and no silently empty plan. Numerics::Reference does exactly what
-// the reference does: plain exp and +1e-10 in each division; when exp(-L / beta) underflows
-// everywhere (distances ~ 30 sqrt(beta) apart or more), it returns a zero plan and a value of 0.
+// the reference does: plain exp and +1e-10 in each division. Where the kernel entries lie far
+// below 1e-10 the guards drain the plan's mass and the value comes out ~0, in float64 and
+// float32 alike (the guards, not an exp underflow). For 4-node graphs this happens roughly
+// when the GW cost of the starting plan p q^T exceeds 33 beta; see docs/batched-gw.md.
 #pragma once
 
 #include <string>

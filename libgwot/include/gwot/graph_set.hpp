@@ -76,6 +76,14 @@ struct DspMetricOptions {
   int repeats = 150;
   std::uint64_t seed = 0;
   GraphSetOptions set = {};
+  /// When set, every draw is solved a second time with these solver settings (the same graphs,
+  /// the same matching rule): DspMetricResult::compare_* then hold that solver's metric, and each
+  /// pairwise problem is compared, counting where one solver's value is <= collapse_threshold
+  /// while the other's is above it. With set.gw.numerics = Reference and compare_gw the same but
+  /// Safe, DspMetricResult::collapsed counts the pairs the reference's numerics lose (its
+  /// +1e-10 guards drain the plan of a pair of large graphs and report about 0).
+  std::optional<BatchedGWOptions> compare_gw;
+  double collapse_threshold = 1e-9;
 
   bool is_valid(std::string* why = nullptr) const;
   void validate() const;
@@ -86,6 +94,12 @@ struct DspMetricResult {
   Vector<double> per_set_std;
   double mean = 0;              ///< mean over sets (the reference's gwd_score)
   Index subset = 0;
+  Index problems = 0;           ///< pairwise GW problems of the draws (per solver)
+  // Only with DspMetricOptions::compare_gw (otherwise empty, NaN and 0):
+  Vector<double> compare_per_set_mean, compare_per_set_std;
+  double compare_mean = 0;
+  Index collapsed = 0;          ///< value <= collapse_threshold under set.gw, above it under compare_gw
+  Index compare_collapsed = 0;  ///< the other way round
 };
 
 DspMetricResult dsp_metric(const std::vector<GraphBatch<double>>& sets, const DspMetricOptions& options = {});
