@@ -429,3 +429,54 @@ TEST_CASE("dsp_metric with compare_gw: the second solver's metric on the same dr
     CHECK(std::isnan(rr.compare_mean));
   }
 }
+
+TEST_CASE("d_sp metric value: with every graph drawn it is the mean over sets of the nearest matched sum") {
+  // Draws of all graphs are permutations of the sets, which leave the optimal matching's sum
+  // unchanged: d_sp_z = min_k S_k(z), S_k from graph_set_discrepancy and from brute force
+  // (every pairwise value solved alone, every bijection enumerated).
+  const Index n = 4, count = 4;
+  std::vector<std::vector<double>> g;
+  for (unsigned k = 0; k < 3; ++k) g.push_back(random_graphs(count, n, 60 + k, 0.6 + 0.4 * k));
+  auto check = [&](auto scalar) {
+    using S = decltype(scalar);
+    std::vector<std::vector<S>> gs;
+    for (const auto& x : g) gs.emplace_back(x.begin(), x.end());
+    std::vector<GraphBatch<S>> sets;
+    for (const auto& x : gs) sets.push_back({x.data(), count, n});
+    gwot::DspMetricOptions o;
+    o.subset = count;
+    o.repeats = 3;
+    o.seed = 5;
+    const auto m = gwot::dsp_metric(sets, o);
+    const double tol = sizeof(S) == 8 ? 1e-10 : 1e-4;
+    double mean = 0;
+    for (std::size_t z = 0; z < 3; ++z) {
+      std::vector<GraphBatch<S>> others;
+      for (std::size_t k = 0; k < 3; ++k)
+        if (k != z) others.push_back(sets[k]);
+      const auto r = gwot::graph_set_discrepancy(sets[z], others, o.set);
+      double brute = INFINITY;
+      for (const auto& other : others) {
+        std::vector<int> perm(count);
+        std::iota(perm.begin(), perm.end(), 0);
+        do {
+          double s = 0;
+          for (Index t = 0; t < count; ++t)
+            s += double(gwot::batched_gw_all_pairs(GraphBatch<S>{sets[z].graph(t), 1, n},
+                                                   GraphBatch<S>{other.graph(perm[std::size_t(t)]), 1, n}, o.set.gw)
+                            .values[0]);
+          brute = std::min(brute, s);
+        } while (std::next_permutation(perm.begin(), perm.end()));
+      }
+      CAPTURE(z);
+      CHECK(r.optimal_discrepancy == doctest::Approx(brute).epsilon(tol));
+      CHECK(m.per_set_mean[Index(z)] == doctest::Approx(brute).epsilon(tol));
+      CHECK(m.per_set_std[Index(z)] <= tol * brute);
+      mean += brute / 3;
+    }
+    CHECK(m.mean == doctest::Approx(mean).epsilon(tol));
+    CHECK(m.mean > 0.01);
+  };
+  check(double{});
+  check(float{});
+}
