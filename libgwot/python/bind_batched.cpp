@@ -4,6 +4,7 @@
 
 #include <pybind11/numpy.h>
 
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -127,12 +128,15 @@ void bind_batched_t(py::module_& m) {
 
   m.def(
       name<S>("dsp_metric").c_str(),
-      [](const std::vector<Arr<S>>& sets, gwot::Index subset, int repeats, std::uint64_t seed, const py::dict& opts) {
+      [](const std::vector<Arr<S>>& sets, gwot::Index subset, int repeats, std::uint64_t seed, const py::dict& opts,
+         const std::optional<py::dict>& compare, double collapse_threshold) {
         gwot::DspMetricOptions o;
         o.subset = subset;
         o.repeats = repeats;
         o.seed = seed;
         o.set.gw = batched_options(opts);
+        if (compare) o.compare_gw = batched_options(*compare);
+        o.collapse_threshold = collapse_threshold;
         std::vector<gwot::GraphBatch<S>> sb;
         for (const auto& a : sets) sb.push_back(batch_of(a, "sets[k]"));
         gwot::DspMetricResult r;
@@ -145,9 +149,18 @@ void bind_batched_t(py::module_& m) {
         d["per_set_std"] = to_numpy(std::move(r.per_set_std));
         d["mean"] = r.mean;
         d["subset"] = r.subset;
+        d["problems"] = r.problems;
+        if (compare) {
+          d["compare_per_set_mean"] = to_numpy(std::move(r.compare_per_set_mean));
+          d["compare_per_set_std"] = to_numpy(std::move(r.compare_per_set_std));
+          d["compare_mean"] = r.compare_mean;
+          d["collapsed"] = r.collapsed;
+          d["compare_collapsed"] = r.compare_collapsed;
+        }
         return d;
       },
-      py::arg("sets"), py::arg("subset"), py::arg("repeats"), py::arg("seed"), py::arg("options"));
+      py::arg("sets"), py::arg("subset"), py::arg("repeats"), py::arg("seed"), py::arg("options"), py::arg("compare"),
+      py::arg("collapse_threshold"));
 }
 
 }  // namespace

@@ -435,8 +435,10 @@ RunEvaluation evaluate_samples(const EvaluationData& data, const EvaluateOptions
   dsp.seed = derive_seed(eval_seed, 20);
   r.dsp = synergy_pattern_discrepancy(data, dsp);
   if (note)
-    note("d_sp " + format_g(r.dsp.d_sp) + " (" + std::to_string(dsp.repeats) + " draws of " +
-         std::to_string(r.dsp.samples) + " graphs per skill, " + clock.lap() + ")");
+    note("d_sp " + format_g(r.dsp.d_sp) + " (safe numerics " + format_g(r.dsp.d_sp_numerics_safe) + ", reference " +
+         format_g(r.dsp.d_sp_numerics_reference) + ", " + format_g(100.0 * r.dsp.collapsed_share) +
+         " % of pairs collapsed; scale-free " + format_g(r.dsp.d_sp_scale_free) + "; " + std::to_string(dsp.repeats) +
+         " draws of " + std::to_string(r.dsp.samples) + " graphs per skill, " + clock.lap() + ")");
   return r;
 }
 

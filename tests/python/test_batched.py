@@ -86,6 +86,13 @@ def test_dsp_metric_and_errors():
     same = gwot.dsp_metric([a, b], subset=8, repeats=3, seed=1)
     diff = gwot.dsp_metric([a, c], subset=8, repeats=3, seed=1)
     assert diff["mean"] > 3 * same["mean"] and same["subset"] == 8
+    # compare: the Safe metric on the same draws, and the pairs the reference numerics collapse
+    ref = gwot.dsp_metric([a, c], subset=8, repeats=3, seed=1, numerics="reference")
+    both = gwot.dsp_metric([a, c], subset=8, repeats=3, seed=1, numerics="reference", compare=dict(numerics="safe"))
+    assert both["mean"] == ref["mean"] and both["compare_mean"] == diff["mean"]
+    assert both["problems"] == 2 * 3 * 8 * 8
+    assert both["collapsed"] > 0 and both["compare_collapsed"] == 0
+    assert "compare_mean" not in same
     with pytest.raises(ValueError):
         gwot.batched_gw(np.zeros((2, 3, 4)), a)
     with pytest.raises(ValueError):

@@ -56,10 +56,15 @@ def graph_set_discrepancy(current, others, optimal_matching=True, matching_optio
                                             bool(sparse_return), str(value), dict(options))
 
 
-def dsp_metric(sets, subset=0, repeats=150, seed=0, **options):
+def dsp_metric(sets, subset=0, repeats=150, seed=0, compare=None, collapse_threshold=1e-9, **options):
     """The d_sp evaluation metric of the SPD reference: for each set, `repeats` times, sample
     `subset` graphs of it and of every other set (0 = smallest set size // 100) and take the
-    nearest matched discrepancy; returns a dict with per_set_mean, per_set_std, mean, subset."""
+    nearest matched discrepancy; returns a dict with per_set_mean, per_set_std, mean, subset,
+    problems. compare: a dict of solver options (e.g. dict(numerics='safe') beside
+    numerics='reference'): every draw is solved with it too, adding compare_per_set_mean,
+    compare_per_set_std, compare_mean, and the counts collapsed / compare_collapsed of pairwise
+    problems at most collapse_threshold under one solver and above it under the other."""
     ss = [_stack(x, f"sets[{k}]") for k, x in enumerate(sets)]
     dt = _dtype_of(*ss)
-    return _fn("dsp_metric", dt)([dense(x, dt) for x in ss], int(subset), int(repeats), int(seed), dict(options))
+    return _fn("dsp_metric", dt)([dense(x, dt) for x in ss], int(subset), int(repeats), int(seed), dict(options),
+                                 None if compare is None else dict(compare), float(collapse_threshold))
