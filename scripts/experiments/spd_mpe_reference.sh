@@ -4,7 +4,8 @@
 # per-problem stopping: docs/unsupervised-rewards.md explains why that equals batch-wide stopping
 # here), WURL with the reference's gather order of its per-step rewards, DIAYN (no GW in it,
 # unchanged), 3 seeds each; scale-invariant SPD (url.graph_scale=mean_distance, Safe numerics,
-# beyond the paper), 3 seeds; the Fig. 2 ablations of the reference-pipeline SPD on seed 1.
+# beyond the paper), 3 seeds; the Fig. 2 ablations of the reference-pipeline SPD on seed 1, and
+# seeds 2 and 3 of beta_r 0.1 and the sparse return.
 # Same reduced budget as spd_mpe_table1.sh: T_MAX steps (default 300k), GRU 64 / batch 32, one
 # thread per run, two runs at a time; every run resumes where it stopped. Then evaluation with the
 # reference's numerics (both numerics and the collapsed share are reported), figures, renders.
@@ -41,6 +42,11 @@ echo "abl_beta10 spd 1 $ref url.beta_r=10" >> "$jobs"
 echo "abl_sparse spd 1 $ref url.sparse_return=true" >> "$jobs"
 echo "abl_nomatch spd 1 $ref url.no_match=true" >> "$jobs"
 echo "abl_suboptimal spd 1 $ref url.suboptimal_outer_iterations=25" >> "$jobs"
+# Seeds 2 and 3 of the two ablations whose seed-1 d_sp fell outside the main runs' spread.
+for seed in 2 3; do
+  echo "abl_beta0.1_s$seed spd $seed $ref url.beta_r=0.1" >> "$jobs"
+  echo "abl_sparse_s$seed spd $seed $ref url.sparse_return=true" >> "$jobs"
+done
 
 # shellcheck disable=SC2086
 xargs -P 2 -L 1 sh -c 'a=$0 o=$1 n=$2 al=$3 se=$4; shift 4
@@ -58,8 +64,9 @@ xargs -P 2 -L 1 sh -c 'a=$0 o=$1 n=$2 al=$3 se=$4; shift 4
 # Fig. 2 under the reference pipeline (seed 1).
 # shellcheck disable=SC2086
 "$app" evaluate "$out/spd_s1" beta_0.1:"$out/abl_beta0.1" beta_10:"$out/abl_beta10" sparse:"$out/abl_sparse" \
-  no_match:"$out/abl_nomatch" suboptimal_25:"$out/abl_suboptimal" --gw-numerics reference $eval_opts \
-  --out "$res/ablations.md" --json "$res/ablations.json" --force
+  no_match:"$out/abl_nomatch" suboptimal_25:"$out/abl_suboptimal" beta_0.1:"$out/abl_beta0.1_s2" \
+  beta_0.1:"$out/abl_beta0.1_s3" sparse:"$out/abl_sparse_s2" sparse:"$out/abl_sparse_s3" --gw-numerics reference \
+  $eval_opts --out "$res/ablations.md" --json "$res/ablations.json" --force
 "$app" plot "$out/spd_s1" "$out/abl_beta0.1" "$out/abl_beta10" --y d_sp_mean \
   --title "SPD (reference numerics) ablation: reward scale beta_r (1 = spd_s1)" --out "$res/ablation_beta.svg" --force
 "$app" plot "$out/spd_s1" "$out/abl_sparse" "$out/abl_nomatch" "$out/abl_suboptimal" --y d_sp_mean \
