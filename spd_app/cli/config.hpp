@@ -101,6 +101,10 @@ std::string unknown_key_message(std::string_view name);
 std::string type_label(const ConfigKey& key);      // "int", "float", "adam|rmsprop", ...
 std::string format_value(const ConfigValue& v);    // for people: 0.001, adam, true
 std::string toml_literal(const ConfigValue& v);    // for TOML: 0.001, "adam", true
+// The value of a registered key as format_value writes it, e.g. key_text(c, "url.algorithm") is
+// "spd": the registry's words, so no other code spells an enum (throws std::logic_error when the
+// key is not registered).
+std::string key_text(const AppConfig& config, std::string_view key);
 
 // ---- sources -------------------------------------------------------------------------------
 

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <type_traits>
 #include <utility>
 
@@ -538,6 +539,12 @@ std::string format_value(const ConfigValue& v) {
         else return std::to_string(x);
       },
       v);
+}
+
+std::string key_text(const AppConfig& config, std::string_view key) {
+  const ConfigKey* k = find_key(key);
+  if (!k) throw std::logic_error("key_text: '" + std::string(key) + "' is not a configuration key");
+  return format_value(k->get(config));
 }
 
 std::string toml_literal(const ConfigValue& v) {

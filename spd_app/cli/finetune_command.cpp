@@ -1,12 +1,7 @@
 #include "cli/finetune_command.hpp"
 
-#include <omp.h>
-#include <unistd.h>
-
-#include <Eigen/Core>
 #include <cstdio>
 #include <fstream>
-#include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -14,11 +9,10 @@
 #include "cli/command_config.hpp"
 #include "cli/env_factory.hpp"
 #include "cli/errors.hpp"
+#include "cli/loop_state.hpp"
 #include "cli/progress.hpp"
-#include "cli/run_dir.hpp"
-#include "cli/run_loop.hpp"
-#include "cli/text_format.hpp"
-#include "url/evaluate.hpp"
+#include "cli/team_models.hpp"
+#include "cli/training_loop.hpp"
 #include "url/finetuner.hpp"
 #include "url/model_files.hpp"
 
@@ -43,52 +37,6 @@ struct Window {
   long long episodes = 0, wins = 0, updates = 0;
   double return_sum = 0.0, loss_sum = 0.0;
 };
-
-struct FinetuneLoop {
-  long long last_row_t = 0, last_ckpt_t = 0;
-  std::size_t metrics_rows = 0;
-  double elapsed_s = 0.0;
-  Window window;
-  std::vector<double> last_test;  // per candidate: mean greedy return of the last test phase
-  double test_return = kNaN, test_std = kNaN, test_win = kNaN;  // the leader's, last test phase
-};
-
-std::string loop_json(const FinetuneLoop& s) {
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-  nlohmann::json last = nlohmann::json::array();
-  for (double v : s.last_test) last.push_back(num(v));
-  return nlohmann::json{{"version", 1}, {"last_row_t", s.last_row_t}, {"last_ckpt_t", s.last_ckpt_t},
-                        {"metrics_rows", s.metrics_rows}, {"elapsed_s", s.elapsed_s},
-                        {"window", {{"episodes", s.window.episodes}, {"wins", s.window.wins},
-                                    {"updates", s.window.updates}, {"return_sum", s.window.return_sum},
-                                    {"loss_sum", s.window.loss_sum}}},
-                        {"last_test", last}, {"test_return", num(s.test_return)}, {"test_std", num(s.test_std)},
-                        {"test_win", num(s.test_win)}}
-      .dump(2);
-}
-
-FinetuneLoop loop_from_json(const std::string& text, int candidates) {
-  try {
-    const nlohmann::json j = nlohmann::json::parse(text);
-    auto num = [](const nlohmann::json& v) { return v.is_null() ? kNaN : v.get<double>(); };
-    FinetuneLoop s;
-    s.last_row_t = j.at("last_row_t");
-    s.last_ckpt_t = j.at("last_ckpt_t");
-    s.metrics_rows = j.at("metrics_rows");
-    s.elapsed_s = j.at("elapsed_s");
-    const nlohmann::json& w = j.at("window");
-    s.window.episodes = w.at("episodes"); s.window.wins = w.at("wins"); s.window.updates = w.at("updates");
-    s.window.return_sum = w.at("return_sum"); s.window.loss_sum = w.at("loss_sum");
-    for (const nlohmann::json& v : j.at("last_test")) s.last_test.push_back(num(v));
-    s.test_return = num(j.at("test_return"));
-    s.test_std = num(j.at("test_std"));
-    s.test_win = num(j.at("test_win"));
-    if (static_cast<int>(s.last_test.size()) != candidates) throw std::runtime_error("candidate count differs");
-    return s;
-  } catch (const std::exception& e) {
-    throw std::runtime_error(std::string("checkpoint: loop.json is corrupt: ") + e.what());
-  }
-}
 
 AppConfig pretrained_config(const AppConfig& config) {
   const fs::path from = config.finetune.from;
@@ -149,6 +97,144 @@ void load_pretrained(url::Finetuner& ft, const AppConfig& config, Logger& log) {
           (f.load_mixer ? ", mixer" : "") + (f.load_optim ? ", optimiser state" : "") + ")");
 }
 
+class FinetuneTask final : public TrainingTask {
+ public:
+  FinetuneTask(const AppConfig& config, const std::vector<int>& labels)
+      : config_(config),
+        ft_(make_env(config, config.run.seed), make_env(config, config.run.seed + 7919), config.qmix, config.finetune,
+            labels, config.run.seed),
+        candidates_(ft_.candidates()),
+        wins_(ft_.spec().reports_wins),
+        last_test_(std::size_t(candidates_), kNaN) {}
+
+  std::string command() const override { return "finetune"; }
+  std::string label() const override { return "finetune"; }
+  long long t_env() const override { return ft_.t_env(); }
+  long long episodes() const override { return ft_.episodes(); }
+
+  std::string state_blob() const override { return "finetuner.bin"; }
+  void save_state(std::ostream& out) const override { ft_.save(out); }
+  void load_state(std::istream& in) override { ft_.load(in); }
+  void save_loop(nlohmann::json& j) const override {
+    j["window"] = {{"episodes", window_.episodes}, {"wins", window_.wins}, {"updates", window_.updates},
+                   {"return_sum", window_.return_sum}, {"loss_sum", window_.loss_sum}};
+    nlohmann::json last = nlohmann::json::array();
+    for (double v : last_test_) last.push_back(json_number(v));
+    j["last_test"] = last;
+    j["test_return"] = json_number(test_return_);
+    j["test_std"] = json_number(test_std_);
+    j["test_win"] = json_number(test_win_);
+  }
+  void load_loop(const nlohmann::json& j) override {
+    const nlohmann::json& w = j.at("window");
+    window_.episodes = w.at("episodes"); window_.wins = w.at("wins"); window_.updates = w.at("updates");
+    window_.return_sum = w.at("return_sum"); window_.loss_sum = w.at("loss_sum");
+    last_test_.clear();
+    for (const nlohmann::json& v : j.at("last_test")) last_test_.push_back(number_or_nan(v));
+    test_return_ = number_or_nan(j.at("test_return"));
+    test_std_ = number_or_nan(j.at("test_std"));
+    test_win_ = number_or_nan(j.at("test_win"));
+    if (static_cast<int>(last_test_.size()) != candidates_) throw std::runtime_error("candidate count differs");
+  }
+
+  void start(Logger& log) override {
+    const url::FinetuneConfig& f = config_.finetune;
+    if (!f.from.empty()) load_pretrained(ft_, config_, log);
+    const std::string what = f.from.empty() ? std::string("QMIX from scratch")
+                             : candidates_ > 1 ? "the best of " + std::to_string(candidates_) +
+                                                     " pretrained skills (selection for " + std::to_string(f.judge_t) +
+                                                     " steps)"
+                                               : "pretrained skill " + std::to_string(f.skill);
+    log.log("finetune: " + what + " on " + config_.env.name + ", " + spec_text(ft_.spec()) + ", episode " +
+            std::to_string(ft_.spec().episode_limit) + " steps; t_max " + std::to_string(config_.run.t_max));
+    if (candidates_ > 1 && f.judge_t < config_.run.test_interval)
+      log.log("warning: finetune.judge_t < run.test_interval: the choice is made before any test phase "
+              "(every score 0: skill " + std::to_string(ft_.label(0)) + " wins)");
+  }
+  bool test_if_due(Logger& log) override {
+    if (!ft_.test_due(config_.run.test_interval)) return false;
+    run_tests(log);
+    return true;
+  }
+  bool final_test(bool row_pending, Logger& log) override {
+    if (!row_pending && !ft_.test_due(config_.run.test_interval)) return false;
+    run_tests(log);
+    return true;
+  }
+  std::optional<double> train_episode(Logger& log) override {
+    const url::FinetuneEpisode e = ft_.train_episode();
+    if (e.chose_now) {
+      std::string scores;
+      for (int k = 0; k < candidates_; ++k)
+        scores += (k ? ", " : "") + std::to_string(ft_.label(k)) + ": " + short_number(ft_.scores()[std::size_t(k)]);
+      log.log("selection done at t_env " + std::to_string(ft_.t_env() - e.steps) + ": skill " +
+              std::to_string(ft_.label(ft_.chosen())) + " continues (scores " + scores + ")");
+    }
+    ++window_.episodes;
+    window_.return_sum += e.env_return;
+    window_.wins += e.won ? 1 : 0;
+    if (e.trained) { ++window_.updates; window_.loss_sum += e.stats.loss; }
+    return e.env_return;
+  }
+  void append_row(MetricsRow& row, Logger&) override {
+    row.insert(row.end(), {{"epsilon", ft_.epsilon()},
+                           {"selecting", ft_.selecting() ? 1.0 : 0.0},
+                           {"skill", ft_.chosen() >= 0 ? double(ft_.label(ft_.chosen())) : kNaN},
+                           {"leader_skill", double(ft_.label(ft_.leader()))},
+                           {"train_return_mean", ratio(window_.return_sum, window_.episodes)},
+                           {"train_win_rate", wins_ ? ratio(double(window_.wins), window_.episodes) : kNaN},
+                           {"test_return_mean", test_return_},
+                           {"test_return_std", test_std_},
+                           {"test_win_rate", wins_ ? test_win_ : kNaN},
+                           {"loss", ratio(window_.loss_sum, window_.updates)},
+                           {"updates", double(ft_.updates())}});
+    if (candidates_ > 1)
+      for (int k = 0; k < candidates_; ++k) {
+        std::string p = "z";  // (appending: GCC 12 warns falsely, -Wrestrict, on "z" + to_string)
+        p += std::to_string(ft_.label(k));
+        row.push_back({p + "_test_return", last_test_[std::size_t(k)]});
+        row.push_back({p + "_score", ft_.scores()[std::size_t(k)]});
+      }
+    window_ = Window{};
+    test_return_ = test_std_ = test_win_ = kNaN;
+    last_test_.assign(std::size_t(candidates_), kNaN);
+  }
+  // The team the run stands for now (chosen, or best-scored while selecting), for render and
+  // for starting other runs from it.
+  bool writes_models() const override { return true; }
+  void save_models(const std::filesystem::path& run_dir) override {
+    marl::QmixLearner& team = ft_.learner(ft_.leader());
+    save_team_models(run_dir, url::model_files::team_stem(), team.agent(), team);
+  }
+  std::string done_line(double elapsed_s, const std::filesystem::path& run_dir) const override {
+    return "done: " + std::to_string(ft_.t_env()) + " steps, " + std::to_string(ft_.episodes()) + " episodes in " +
+           format_eta(elapsed_s) + "; results in " + run_dir.string() + ", the team in models/";
+  }
+
+ private:
+  void run_tests(Logger& log) {
+    const std::vector<url::CandidateTest> tests = ft_.test(config_.run.test_nepisode);
+    const int leader = ft_.leader();
+    for (const url::CandidateTest& t : tests) {
+      last_test_[std::size_t(t.candidate)] = t.return_mean;
+      if (t.candidate == leader) { test_return_ = t.return_mean; test_std_ = t.return_std; test_win_ = t.win_rate; }
+    }
+    std::string line = "t_env " + std::to_string(ft_.t_env()) + ": greedy test return " + short_number(test_return_) +
+                       (wins_ ? ", win rate " + short_number(test_win_) : std::string()) + ", epsilon " +
+                       short_number(ft_.epsilon());
+    if (ft_.selecting()) line += " (selecting; leader skill " + std::to_string(ft_.label(leader)) + ")";
+    log.log(line);
+  }
+
+  const AppConfig& config_;
+  url::Finetuner ft_;
+  const int candidates_;
+  const bool wins_;
+  Window window_;
+  std::vector<double> last_test_;  // per candidate: mean greedy return of the last test phase
+  double test_return_ = kNaN, test_std_ = kNaN, test_win_ = kNaN;  // the leader's, last test phase
+};
+
 }  // namespace
 
 int check_pretrained_run(const AppConfig& config) {
@@ -176,10 +262,6 @@ int check_pretrained_run(const AppConfig& config) {
 
 int run_finetune(const AppConfig& config, const fs::path& run_dir, bool resume) {
   require_valid(config);
-  if (config.run.threads > 0) {
-    omp_set_num_threads(config.run.threads);
-    Eigen::setNbThreads(config.run.threads);
-  }
   const url::FinetuneConfig& f = config.finetune;
   // On resume the checkpoint holds the teams; the pretraining run is only needed for its size.
   std::vector<int> labels;
@@ -192,157 +274,7 @@ int run_finetune(const AppConfig& config, const fs::path& run_dir, bool resume) 
     const int Z = resume ? pretrained_config(config).url.skills : check_pretrained_run(config);
     for (int z = 0; z < Z; ++z) labels.push_back(z);
   }
-  RunDirectory dir = resume ? RunDirectory::open(run_dir, config) : RunDirectory::create(run_dir, config);
-  const std::uint64_t seed = config.run.seed;
-  url::Finetuner ft(make_env(config, seed), make_env(config, seed + 7919), config.qmix, f, labels, seed);
-  const int K = ft.candidates();
-  const bool wins = ft.spec().reports_wins;
-  FinetuneLoop st;
-  st.last_test.assign(std::size_t(K), kNaN);
-
-  // The team the run stands for now (chosen, or best-scored while selecting), for render and
-  // for starting other runs from it; rewritten with every checkpoint.
-  auto save_models = [&] {
-    marl::QmixLearner& team = ft.learner(ft.leader());
-    save_team_models(dir.path(), url::model_files::team_stem(), team.agent(), team);
-  };
-
-  bool restored = false;
-  if (resume) {
-    long long step = 0;
-    if (const auto blobs = restore_latest(dir, {"finetuner.bin", "loop.json"}, &step)) {
-      std::istringstream in(blobs->at("finetuner.bin"));
-      ft.load(in);
-      st = loop_from_json(blobs->at("loop.json"), K);
-      dir.metrics().truncate(st.metrics_rows);
-      dir.log().log("resumed from checkpoint step_" + std::to_string(step) + " at t_env " + std::to_string(ft.t_env()));
-      restored = true;
-      if (ft.t_env() >= config.run.t_max) {
-        dir.log().log("the run already reached run.t_max = " + std::to_string(config.run.t_max) +
-                      "; extend it with run.t_max=<more>");
-        std::error_code ec;  // runs from before models/ was written get it from their last checkpoint
-        if (!fs::exists(url::finetuned_model_path(dir.path()), ec)) {
-          save_models();
-          dir.log().log("wrote " + (dir.path() / "models").string() + " from the last checkpoint");
-        }
-        return 0;
-      }
-    }
-  }
-  const bool tty = ::isatty(STDERR_FILENO) != 0;
-  Progress progress(config.run.t_max, "finetune " + dir.path().filename().string(), std::cerr, tty, ft.t_env());
-  dir.log().set_echo([&progress](std::string_view line) { progress.print_above(line); });
-  if (!restored) {
-    if (!f.from.empty()) load_pretrained(ft, config, dir.log());
-    std::string what = f.from.empty() ? std::string("QMIX from scratch")
-                       : K > 1 ? "the best of " + std::to_string(K) + " pretrained skills (selection for " +
-                                     std::to_string(f.judge_t) + " steps)"
-                               : "pretrained skill " + std::to_string(f.skill);
-    dir.log().log("finetune: " + what + " on " + config.env.name + ", " + spec_text(ft.spec()) + ", episode " +
-                  std::to_string(ft.spec().episode_limit) + " steps; t_max " + std::to_string(config.run.t_max));
-    if (K > 1 && f.judge_t < config.run.test_interval)
-      dir.log().log("warning: finetune.judge_t < run.test_interval: the choice is made before any test phase "
-                    "(every score 0: skill " + std::to_string(ft.label(0)) + " wins)");
-  }
-
-  auto save_checkpoint = [&](double elapsed) {
-    st.last_ckpt_t = ft.t_env();
-    st.elapsed_s = elapsed;
-    st.metrics_rows = dir.metrics().rows();
-    dir.metrics().sync();
-    std::ostringstream bin;
-    ft.save(bin);
-    dir.checkpoints().save(ft.t_env(), {{"finetuner.bin", bin.str()}, {"loop.json", loop_json(st)}});
-    save_models();
-  };
-  const double t_start = wall_seconds(), elapsed0 = st.elapsed_s;
-  const long long step0 = ft.t_env();
-  auto elapsed = [&] { return elapsed0 + (wall_seconds() - t_start); };
-
-  auto write_row = [&] {
-    const int leader = ft.leader();
-    MetricsRow row = {{"step", double(ft.t_env())},
-                      {"episode", double(ft.episodes())},
-                      {"epsilon", ft.epsilon()},
-                      {"selecting", ft.selecting() ? 1.0 : 0.0},
-                      {"skill", ft.chosen() >= 0 ? double(ft.label(ft.chosen())) : kNaN},
-                      {"leader_skill", double(ft.label(leader))},
-                      {"train_return_mean", ratio(st.window.return_sum, st.window.episodes)},
-                      {"train_win_rate", wins ? ratio(double(st.window.wins), st.window.episodes) : kNaN},
-                      {"test_return_mean", st.test_return},
-                      {"test_return_std", st.test_std},
-                      {"test_win_rate", wins ? st.test_win : kNaN},
-                      {"loss", ratio(st.window.loss_sum, st.window.updates)},
-                      {"updates", double(ft.updates())}};
-    if (K > 1)
-      for (int k = 0; k < K; ++k) {
-        std::string p = "z";  // (appending: GCC 12 warns falsely, -Wrestrict, on "z" + to_string)
-        p += std::to_string(ft.label(k));
-        row.push_back({p + "_test_return", st.last_test[std::size_t(k)]});
-        row.push_back({p + "_score", ft.scores()[std::size_t(k)]});
-      }
-    row.push_back({"steps_per_s", rate(ft.t_env() - step0, wall_seconds() - t_start)});
-    row.push_back({"elapsed_s", elapsed()});
-    dir.metrics().write(row);
-    st.window = Window{};
-    st.test_return = st.test_std = st.test_win = kNaN;
-    st.last_test.assign(std::size_t(K), kNaN);
-    st.last_row_t = ft.t_env();
-  };
-
-  auto run_tests = [&] {
-    const std::vector<url::CandidateTest> tests = ft.test(config.run.test_nepisode);
-    const int leader = ft.leader();
-    for (const url::CandidateTest& t : tests) {
-      st.last_test[std::size_t(t.candidate)] = t.return_mean;
-      if (t.candidate == leader) { st.test_return = t.return_mean; st.test_std = t.return_std; st.test_win = t.win_rate; }
-    }
-    std::string line = "t_env " + std::to_string(ft.t_env()) + ": greedy test return " + short_number(st.test_return) +
-                       (wins ? ", win rate " + short_number(st.test_win) : std::string()) + ", epsilon " +
-                       short_number(ft.epsilon());
-    if (ft.selecting()) line += " (selecting; leader skill " + std::to_string(ft.label(leader)) + ")";
-    dir.log().log(line);
-  };
-
-  InterruptGuard interrupt;
-  int status = 0;
-  while (ft.t_env() < config.run.t_max) {
-    if (InterruptGuard::interrupted()) {
-      save_checkpoint(elapsed());
-      dir.log().log("interrupted at t_env " + std::to_string(ft.t_env()) +
-                    ": checkpoint saved; continue with `spd_app finetune --resume --run-dir " + dir.path().string() + "`");
-      status = 130;
-      break;
-    }
-    bool tested = false;
-    if (ft.test_due(config.run.test_interval)) { run_tests(); tested = true; }
-    if (tested || ft.t_env() - st.last_row_t >= config.run.log_interval) write_row();
-    const url::FinetuneEpisode e = ft.train_episode();
-    if (e.chose_now) {
-      std::string scores;
-      for (int k = 0; k < K; ++k)
-        scores += (k ? ", " : "") + std::to_string(ft.label(k)) + ": " + short_number(ft.scores()[std::size_t(k)]);
-      dir.log().log("selection done at t_env " + std::to_string(ft.t_env() - e.steps) + ": skill " +
-                    std::to_string(ft.label(ft.chosen())) + " continues (scores " + scores + ")");
-    }
-    ++st.window.episodes;
-    st.window.return_sum += e.env_return;
-    st.window.wins += e.won ? 1 : 0;
-    if (e.trained) { ++st.window.updates; st.window.loss_sum += e.stats.loss; }
-    progress.update(ft.t_env(), std::optional<double>(e.env_return));
-    if (ft.t_env() - st.last_ckpt_t >= config.run.checkpoint_interval) save_checkpoint(elapsed());
-  }
-  if (status == 0) {
-    if (st.last_row_t != ft.t_env() || ft.test_due(config.run.test_interval)) {
-      run_tests();
-      write_row();
-    }
-    save_checkpoint(elapsed());
-    progress.finish();
-    dir.log().log("done: " + std::to_string(ft.t_env()) + " steps, " + std::to_string(ft.episodes()) + " episodes in " +
-                  format_eta(elapsed()) + "; results in " + dir.path().string() + ", the team in models/");
-  }
-  return status;
+  return run_training_loop(config, run_dir, resume, [&] { return std::make_unique<FinetuneTask>(config, labels); });
 }
 
 }  // namespace spd::cli

@@ -1,21 +1,15 @@
 #include "cli/train_command.hpp"
 
-#include <omp.h>
-#include <unistd.h>
-
-#include <Eigen/Core>
-#include <cstdio>
 #include <deque>
-#include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numeric>
-#include <sstream>
+#include <optional>
+#include <utility>
 
 #include "cli/env_factory.hpp"
-#include "cli/errors.hpp"
 #include "cli/progress.hpp"
-#include "cli/run_dir.hpp"
-#include "cli/run_loop.hpp"
+#include "cli/training_loop.hpp"
 #include "marl/trainer.hpp"
 
 namespace spd::cli {
@@ -52,172 +46,109 @@ struct Window {
   }
 };
 
-// What the loop needs besides the trainer to continue exactly.
-struct LoopState {
-  long long last_row_t = 0, last_ckpt_t = 0;
-  std::size_t metrics_rows = 0;
-  double random_return = 0.0;
-  double elapsed_s = 0.0;  // wall time of the run so far, over all its processes
-  Window window;
-  std::deque<float> recent;  // the last returns, for the progress display
-};
-
-constexpr std::size_t kRecent = 20;
-
-std::string loop_state_json(const LoopState& s) {
-  nlohmann::json j = {{"version", 1}, {"last_row_t", s.last_row_t}, {"last_ckpt_t", s.last_ckpt_t},
-                      {"metrics_rows", s.metrics_rows}, {"random_return", s.random_return},
-                      {"elapsed_s", s.elapsed_s}, {"window", s.window.to_json()},
-                      {"recent", std::vector<float>(s.recent.begin(), s.recent.end())}};
-  return j.dump(2);
-}
-
-LoopState loop_state_from_json(const std::string& text) {
-  try {
-    const nlohmann::json j = nlohmann::json::parse(text);
-    LoopState s;
-    s.last_row_t = j.at("last_row_t");
-    s.last_ckpt_t = j.at("last_ckpt_t");
-    s.metrics_rows = j.at("metrics_rows");
-    s.random_return = j.at("random_return");
-    s.elapsed_s = j.at("elapsed_s");
-    s.window = Window::from_json(j.at("window"));
-    for (float r : j.at("recent").get<std::vector<float>>()) s.recent.push_back(r);
-    return s;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(std::string("checkpoint: loop.json is corrupt: ") + e.what());
-  }
-}
+constexpr std::size_t kRecent = 20;  // returns the progress display averages
 
 double mean_of(double sum, long long n) { return n > 0 ? sum / double(n) : std::numeric_limits<double>::quiet_NaN(); }
+
+class TrainTask final : public TrainingTask {
+ public:
+  explicit TrainTask(const AppConfig& config)
+      : config_(config),
+        trainer_(make_env(config, config.run.seed), make_env(config, config.run.seed + 7919), config.qmix,
+                 config.run.seed) {}
+
+  std::string command() const override { return "train"; }
+  std::string label() const override { return "train"; }
+  long long t_env() const override { return trainer_.t_env(); }
+  long long episodes() const override { return trainer_.episodes(); }
+
+  std::string state_blob() const override { return "trainer.bin"; }
+  void save_state(std::ostream& out) const override { trainer_.save(out); }
+  void load_state(std::istream& in) override { trainer_.load(in); }
+  void save_loop(nlohmann::json& j) const override {
+    j["random_return"] = random_return_;
+    j["window"] = window_.to_json();
+    j["recent"] = std::vector<float>(recent_.begin(), recent_.end());
+  }
+  void load_loop(const nlohmann::json& j) override {
+    random_return_ = j.at("random_return");
+    window_ = Window::from_json(j.at("window"));
+    recent_.clear();
+    for (float r : j.at("recent").get<std::vector<float>>()) recent_.push_back(r);
+  }
+
+  void start(Logger& log) override {
+    const envs::EnvSpec& s = trainer_.spec();
+    log.log("train: QMIX on " + config_.env.name + " (preset " + config_.env.preset + "), " +
+            std::to_string(s.n_agents) + " agents, obs " + std::to_string(s.obs_dim) + ", state " +
+            std::to_string(s.state_dim) + ", " + std::to_string(s.n_actions) + " actions, episode " +
+            std::to_string(s.episode_limit) + " steps; t_max " + std::to_string(config_.run.t_max));
+    random_return_ = trainer_.test(config_.run.test_nepisode, 1.0).return_mean;
+    log.log("uniformly random policy: mean return " + std::to_string(random_return_) + " over " +
+            std::to_string(config_.run.test_nepisode) + " episodes");
+  }
+  bool test_if_due(Logger&) override {
+    if (!trainer_.test_due(config_.run.test_interval)) return false;
+    test_ = trainer_.test(config_.run.test_nepisode);
+    return true;
+  }
+  bool final_test(bool row_pending, Logger&) override {
+    if (!row_pending && !trainer_.test_due(config_.run.test_interval)) return false;
+    test_ = trainer_.test(config_.run.test_nepisode);
+    return true;
+  }
+  std::optional<double> train_episode(Logger&) override {
+    const marl::EpisodeInfo info = trainer_.train_episode();
+    window_.add(info);
+    recent_.push_back(info.episode_return);
+    if (recent_.size() > kRecent) recent_.pop_front();
+    return std::accumulate(recent_.begin(), recent_.end(), 0.0) / double(recent_.size());
+  }
+  void append_row(MetricsRow& row, Logger& log) override {
+    const std::optional<marl::TestInfo> test = std::exchange(test_, std::nullopt);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    row.insert(row.end(), {{"test_return_mean", test ? test->return_mean : nan},
+                           {"test_return_std", test ? test->return_std : nan},
+                           {"train_return_mean", mean_of(window_.return_sum, window_.episodes)},
+                           {"random_return", random_return_},
+                           {"epsilon", trainer_.epsilon()},
+                           {"loss", mean_of(window_.loss_sum, window_.updates)},
+                           {"grad_norm", mean_of(window_.grad_sum, window_.updates)},
+                           {"td_error_abs", mean_of(window_.td_sum, window_.updates)},
+                           {"q_taken_mean", mean_of(window_.q_sum, window_.updates)},
+                           {"target_mean", mean_of(window_.target_sum, window_.updates)},
+                           {"updates", double(trainer_.learner().updates())}});
+    // Where the task has a success (football: a goal), its rates, as finetune reports them.
+    const bool wins = trainer_.spec().reports_wins;
+    const double test_win = test ? mean_of(double(test->wins), test->episodes) : nan;
+    if (wins) {  // after train_return_mean (index 4) and test_return_std (index 3)
+      row.insert(row.begin() + 5, {"train_win_rate", mean_of(double(window_.wins), window_.episodes)});
+      row.insert(row.begin() + 4, {"test_win_rate", test_win});
+    }
+    window_ = Window{};
+    if (test)
+      log.log("t_env " + std::to_string(trainer_.t_env()) + ": greedy test return " + std::to_string(test->return_mean) +
+              " +- " + std::to_string(test->return_std) + " (random " + std::to_string(random_return_) + ")" +
+              (wins ? ", win rate " + std::to_string(test_win) : "") + ", epsilon " + std::to_string(trainer_.epsilon()));
+  }
+  std::string done_line(double elapsed_s, const std::filesystem::path& run_dir) const override {
+    return "done: " + std::to_string(trainer_.t_env()) + " steps, " + std::to_string(trainer_.episodes()) +
+           " episodes in " + format_eta(elapsed_s) + "; results in " + run_dir.string();
+  }
+
+ private:
+  const AppConfig& config_;
+  marl::QmixTrainer trainer_;
+  double random_return_ = 0.0;
+  Window window_;
+  std::deque<float> recent_;             // the last returns, for the progress display
+  std::optional<marl::TestInfo> test_;   // of the test phase whose row is due
+};
 
 }  // namespace
 
 int run_train(const AppConfig& config, const std::filesystem::path& run_dir, bool resume) {
-  require_valid(config);
-  if (config.run.threads > 0) {
-    omp_set_num_threads(config.run.threads);
-    Eigen::setNbThreads(config.run.threads);
-  }
-
-  RunDirectory dir = resume ? RunDirectory::open(run_dir, config) : RunDirectory::create(run_dir, config);
-  const bool tty = ::isatty(STDERR_FILENO) != 0;
-  const std::uint64_t seed = config.run.seed;
-  marl::QmixTrainer trainer(make_env(config, seed), make_env(config, seed + 7919),
-                            config.qmix, seed);
-  LoopState st;
-
-  bool restored = false;
-  if (resume) {
-    long long step = 0;
-    if (const auto blobs = restore_latest(dir, {"trainer.bin", "loop.json"}, &step)) {
-      std::istringstream in(blobs->at("trainer.bin"));
-      trainer.load(in);
-      st = loop_state_from_json(blobs->at("loop.json"));
-      dir.metrics().truncate(st.metrics_rows);
-      dir.log().log("resumed from checkpoint step_" + std::to_string(step) + " at t_env " +
-                    std::to_string(trainer.t_env()) + " (" + std::to_string(st.metrics_rows) + " metrics rows kept)");
-      restored = true;
-      if (trainer.t_env() >= config.run.t_max) {
-        dir.log().log("the run already reached run.t_max = " + std::to_string(config.run.t_max) +
-                      " (t_env " + std::to_string(trainer.t_env()) + "); extend it with run.t_max=<more>");
-        return 0;
-      }
-    }
-  }
-
-  Progress progress(config.run.t_max, "train " + dir.path().filename().string(), std::cerr, tty, trainer.t_env());
-  dir.log().set_echo([&progress](std::string_view line) { progress.print_above(line); });
-  if (!restored) {
-    const envs::EnvSpec& s = trainer.spec();
-    dir.log().log("train: QMIX on " + config.env.name + " (preset " + config.env.preset + "), " +
-                  std::to_string(s.n_agents) + " agents, obs " + std::to_string(s.obs_dim) + ", state " +
-                  std::to_string(s.state_dim) + ", " + std::to_string(s.n_actions) + " actions, episode " +
-                  std::to_string(s.episode_limit) + " steps; t_max " + std::to_string(config.run.t_max));
-    st.random_return = trainer.test(config.run.test_nepisode, 1.0).return_mean;
-    dir.log().log("uniformly random policy: mean return " + std::to_string(st.random_return) + " over " +
-                  std::to_string(config.run.test_nepisode) + " episodes");
-  }
-
-  auto save_checkpoint = [&](double elapsed) {
-    st.last_ckpt_t = trainer.t_env();
-    st.elapsed_s = elapsed;
-    st.metrics_rows = dir.metrics().rows();
-    dir.metrics().sync();  // the rows a checkpoint counts must survive a power loss with it
-    std::ostringstream bin;
-    trainer.save(bin);
-    dir.checkpoints().save(trainer.t_env(), {{"trainer.bin", bin.str()}, {"loop.json", loop_state_json(st)}});
-  };
-
-  auto write_row = [&](const std::optional<marl::TestInfo>& test, double elapsed, double rate_now) {
-    MetricsRow row = {{"step", double(trainer.t_env())},
-                      {"episode", double(trainer.episodes())},
-                      {"test_return_mean", test ? test->return_mean : std::numeric_limits<double>::quiet_NaN()},
-                      {"test_return_std", test ? test->return_std : std::numeric_limits<double>::quiet_NaN()},
-                      {"train_return_mean", mean_of(st.window.return_sum, st.window.episodes)},
-                      {"random_return", st.random_return},
-                      {"epsilon", trainer.epsilon()},
-                      {"loss", mean_of(st.window.loss_sum, st.window.updates)},
-                      {"grad_norm", mean_of(st.window.grad_sum, st.window.updates)},
-                      {"td_error_abs", mean_of(st.window.td_sum, st.window.updates)},
-                      {"q_taken_mean", mean_of(st.window.q_sum, st.window.updates)},
-                      {"target_mean", mean_of(st.window.target_sum, st.window.updates)},
-                      {"updates", double(trainer.learner().updates())},
-                      {"steps_per_s", rate_now},
-                      {"elapsed_s", elapsed}};
-    // Where the task has a success (football: a goal), its rates, as finetune reports them.
-    const bool wins = trainer.spec().reports_wins;
-    const double test_win = test ? mean_of(double(test->wins), test->episodes) : mean_of(0.0, 0);
-    if (wins) {  // after train_return_mean (index 4) and test_return_std (index 3)
-      row.insert(row.begin() + 5, {"train_win_rate", mean_of(double(st.window.wins), st.window.episodes)});
-      row.insert(row.begin() + 4, {"test_win_rate", test_win});
-    }
-    dir.metrics().write(row);
-    st.window = Window{};
-    st.last_row_t = trainer.t_env();
-    if (test)
-      dir.log().log("t_env " + std::to_string(trainer.t_env()) + ": greedy test return " +
-                    std::to_string(test->return_mean) + " +- " + std::to_string(test->return_std) + " (random " +
-                    std::to_string(st.random_return) + ")" + (wins ? ", win rate " + std::to_string(test_win) : "") +
-                    ", epsilon " + std::to_string(trainer.epsilon()));
-  };
-
-  InterruptGuard interrupt;
-  const double t_start = wall_seconds(), elapsed0 = st.elapsed_s;
-  const long long step0 = trainer.t_env();
-  auto elapsed = [&] { return elapsed0 + (wall_seconds() - t_start); };
-  auto rate_now = [&] { return rate(trainer.t_env() - step0, wall_seconds() - t_start); };
-  int status = 0;
-
-  while (trainer.t_env() < config.run.t_max) {
-    if (InterruptGuard::interrupted()) {
-      save_checkpoint(elapsed());
-      dir.log().log("interrupted at t_env " + std::to_string(trainer.t_env()) +
-                    ": checkpoint saved; continue with `spd_app train --resume --run-dir " + dir.path().string() + "`");
-      status = 130;
-      break;
-    }
-    std::optional<marl::TestInfo> test;
-    if (trainer.test_due(config.run.test_interval)) test = trainer.test(config.run.test_nepisode);
-    if (test || trainer.t_env() - st.last_row_t >= config.run.log_interval) write_row(test, elapsed(), rate_now());
-    const marl::EpisodeInfo info = trainer.train_episode();
-    st.window.add(info);
-    st.recent.push_back(info.episode_return);
-    if (st.recent.size() > kRecent) st.recent.pop_front();
-    progress.update(trainer.t_env(), std::accumulate(st.recent.begin(), st.recent.end(), 0.0) / double(st.recent.size()));
-    if (trainer.t_env() - st.last_ckpt_t >= config.run.checkpoint_interval) save_checkpoint(elapsed());
-  }
-  if (status == 0) {
-    if (st.last_row_t != trainer.t_env() || trainer.test_due(config.run.test_interval)) {
-      const marl::TestInfo final_test = trainer.test(config.run.test_nepisode);
-      write_row(final_test, elapsed(), rate_now());
-    }
-    save_checkpoint(elapsed());
-    progress.finish();
-    dir.log().log("done: " + std::to_string(trainer.t_env()) + " steps, " + std::to_string(trainer.episodes()) +
-                  " episodes in " + format_eta(elapsed()) + "; results in " + dir.path().string());
-  }
-  return status;
+  return run_training_loop(config, run_dir, resume, [&] { return std::make_unique<TrainTask>(config); });
 }
 
 }  // namespace spd::cli

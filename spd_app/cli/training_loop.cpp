@@ -1,0 +1,158 @@
+#include "cli/training_loop.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <Eigen/Core>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "cli/errors.hpp"
+#include "cli/loop_state.hpp"
+#include "cli/progress.hpp"
+#include "cli/run_dir.hpp"
+#include "url/model_files.hpp"
+
+namespace spd::cli {
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_interrupt(int) { g_interrupted.store(true); }
+
+// While alive, SIGINT and SIGTERM set g_interrupted instead of killing the process, so the loop
+// can save a checkpoint and stop cleanly.
+class InterruptGuard {
+ public:
+  InterruptGuard() {
+    g_interrupted.store(false);
+    old_int_ = std::signal(SIGINT, on_interrupt);
+    old_term_ = std::signal(SIGTERM, on_interrupt);
+  }
+  ~InterruptGuard() {
+    std::signal(SIGINT, old_int_);
+    std::signal(SIGTERM, old_term_);
+  }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+  static bool interrupted() { return g_interrupted.load(); }
+
+ private:
+  void (*old_int_)(int);
+  void (*old_term_)(int);
+};
+
+double wall_seconds() {  // monotonic
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+void apply_threads(const RunConfig& run) {
+  if (run.threads > 0) {
+    omp_set_num_threads(run.threads);
+    Eigen::setNbThreads(run.threads);
+  }
+}
+
+// The state of the newest complete checkpoint into the task and counters; false when the run has
+// none yet (then the metrics rows written so far are dropped: they are regenerated).
+bool restore_latest(RunDirectory& dir, TrainingTask& task, LoopCounters& counters) {
+  const auto latest = dir.checkpoints().latest();
+  if (!latest) {
+    dir.metrics().truncate(0);
+    dir.log().log("resume: no complete checkpoint yet, starting from the beginning");
+    return false;
+  }
+  const CheckpointBlobs blobs = dir.checkpoints().load(*latest);
+  for (const std::string& name : {task.state_blob(), std::string("loop.json")})
+    if (blobs.find(name) == blobs.end())
+      throw std::runtime_error("checkpoint step_" + std::to_string(*latest) + " lacks " + name);
+  std::istringstream in(blobs.at(task.state_blob()));
+  task.load_state(in);
+  counters = decode_loop_state(blobs.at("loop.json"), [&](const nlohmann::json& j) { task.load_loop(j); });
+  dir.metrics().truncate(counters.metrics_rows);
+  dir.log().log("resumed from checkpoint step_" + std::to_string(*latest) + " at t_env " +
+                std::to_string(task.t_env()) + " (" + std::to_string(counters.metrics_rows) + " metrics rows kept)");
+  return true;
+}
+
+}  // namespace
+
+int run_training_loop(const AppConfig& config, const std::filesystem::path& run_dir, bool resume,
+                      const TaskFactory& make_task) {
+  require_valid(config);
+  apply_threads(config.run);
+  const RunConfig& run = config.run;
+  RunDirectory dir = resume ? RunDirectory::open(run_dir, config) : RunDirectory::create(run_dir, config);
+  const std::unique_ptr<TrainingTask> owned = make_task();
+  TrainingTask& task = *owned;
+  LoopCounters st;
+
+  const bool restored = resume && restore_latest(dir, task, st);
+  if (restored && task.t_env() >= run.t_max) {
+    dir.log().log("the run already reached run.t_max = " + std::to_string(run.t_max) + " (t_env " +
+                  std::to_string(task.t_env()) + "); extend it with run.t_max=<more>");
+    std::error_code ec;  // runs from before models/ was written get it from their last checkpoint
+    if (task.writes_models() && !std::filesystem::exists(url::model_files::dir(dir.path()), ec)) {
+      task.save_models(dir.path());
+      dir.log().log("wrote " + url::model_files::dir(dir.path()).string() + " from the last checkpoint");
+    }
+    return 0;
+  }
+
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  Progress progress(run.t_max, task.label() + " " + dir.path().filename().string(), std::cerr, tty, task.t_env());
+  dir.log().set_echo([&progress](std::string_view line) { progress.print_above(line); });
+  if (!restored) task.start(dir.log());
+
+  const double t_start = wall_seconds(), elapsed0 = st.elapsed_s;
+  const long long step0 = task.t_env();
+  auto elapsed = [&] { return elapsed0 + (wall_seconds() - t_start); };
+
+  auto save_checkpoint = [&] {
+    st.last_ckpt_t = task.t_env();
+    st.elapsed_s = elapsed();
+    st.metrics_rows = dir.metrics().rows();
+    dir.metrics().sync();  // the rows a checkpoint counts must survive a power loss with it
+    std::ostringstream state;
+    task.save_state(state);
+    nlohmann::json fields = nlohmann::json::object();
+    task.save_loop(fields);
+    dir.checkpoints().save(task.t_env(), {{task.state_blob(), state.str()}, {"loop.json", encode_loop_state(st, fields)}});
+    if (task.writes_models()) task.save_models(dir.path());
+  };
+  auto write_row = [&] {
+    MetricsRow row = {{"step", double(task.t_env())}, {"episode", double(task.episodes())}};
+    task.append_row(row, dir.log());
+    row.push_back({"steps_per_s", rate(task.t_env() - step0, wall_seconds() - t_start)});
+    row.push_back({"elapsed_s", elapsed()});
+    dir.metrics().write(row);
+    st.last_row_t = task.t_env();
+  };
+
+  InterruptGuard interrupt;
+  while (task.t_env() < run.t_max) {
+    if (InterruptGuard::interrupted()) {
+      save_checkpoint();
+      dir.log().log("interrupted at t_env " + std::to_string(task.t_env()) + ": checkpoint saved; continue with `spd_app " +
+                    task.command() + " --resume --run-dir " + dir.path().string() + "`");
+      return 130;
+    }
+    const bool row_now = task.test_if_due(dir.log());
+    if (row_now || task.t_env() - st.last_row_t >= run.log_interval) write_row();
+    const std::optional<double> shown = task.train_episode(dir.log());
+    progress.update(task.t_env(), shown);
+    if (task.t_env() - st.last_ckpt_t >= run.checkpoint_interval) save_checkpoint();
+  }
+  const bool row_pending = st.last_row_t != task.t_env();
+  if (task.final_test(row_pending, dir.log()) || row_pending) write_row();
+  save_checkpoint();
+  progress.finish();
+  dir.log().log(task.done_line(elapsed(), dir.path()));
+  return 0;
+}
+
+}  // namespace spd::cli
