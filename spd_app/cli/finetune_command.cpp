@@ -13,6 +13,7 @@
 #include "cli/progress.hpp"
 #include "cli/team_models.hpp"
 #include "cli/training_loop.hpp"
+#include "envs/env_shape.hpp"
 #include "url/finetuner.hpp"
 #include "url/model_files.hpp"
 
@@ -58,11 +59,6 @@ std::string slurp(const fs::path& p) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-std::string spec_text(const envs::EnvSpec& s) {
-  return std::to_string(s.n_agents) + " agents, obs " + std::to_string(s.obs_dim) + ", state " +
-         std::to_string(s.state_dim) + ", " + std::to_string(s.n_actions) + " actions";
 }
 
 // The pretrained teams' weights into the candidates (a fresh run only).
@@ -145,7 +141,7 @@ class FinetuneTask final : public TrainingTask {
                                                      " pretrained skills (selection for " + std::to_string(f.judge_t) +
                                                      " steps)"
                                                : "pretrained skill " + std::to_string(f.skill);
-    log.log("finetune: " + what + " on " + config_.env.name + ", " + spec_text(ft_.spec()) + ", episode " +
+    log.log("finetune: " + what + " on " + config_.env.name + ", " + envs::shape_text(ft_.spec()) + ", episode " +
             std::to_string(ft_.spec().episode_limit) + " steps; t_max " + std::to_string(config_.run.t_max));
     if (candidates_ > 1 && f.judge_t < config_.run.test_interval)
       log.log("warning: finetune.judge_t < run.test_interval: the choice is made before any test phase "
@@ -244,12 +240,11 @@ int check_pretrained_run(const AppConfig& config) {
     throw UsageError("finetune.from: the skills of '" + config.finetune.from + "' were pretrained on " + pre.env.name +
                      ", not " + config.env.name);
   const envs::EnvSpec a = make_env(pre, 1)->spec(), b = make_env(config, 1)->spec();
-  if (a.n_agents != b.n_agents || a.obs_dim != b.obs_dim || a.state_dim != b.state_dim || a.n_actions != b.n_actions)
-    throw UsageError("finetune.from: the pretrained skills see " + spec_text(a) + ", the downstream task " +
-                     spec_text(b) + " (choose a downstream variant with the same agents and observations)");
+  if (!envs::same_shape(a, b))
+    throw UsageError("finetune.from: the pretrained skills see " + envs::shape_text(a) + ", the downstream task " +
+                     envs::shape_text(b) + " (choose a downstream variant with the same agents and observations)");
   for (const std::string& key : network_shape_keys()) {
-    const ConfigKey* k = find_key(key);
-    const std::string mine = format_value(k->get(config)), theirs = format_value(k->get(pre));
+    const std::string mine = key_text(config, key), theirs = key_text(pre, key);
     if (mine != theirs)
       throw UsageError("finetune.from: the pretrained skills have " + key + " = " + theirs + ", this run " + mine +
                        " (network shapes must match; drop the override or set " + key + "=" + theirs + ")");

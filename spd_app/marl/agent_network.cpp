@@ -2,6 +2,10 @@
 
 namespace spd::marl {
 
+AgentInputLayout agent_input_layout(const envs::EnvSpec& spec, const QmixConfig& config) {
+  return AgentInputLayout{spec.obs_dim, spec.n_actions, spec.n_agents, config.obs_last_action, config.obs_agent_id};
+}
+
 void build_agent_inputs(const AgentInputLayout& L, const float* obs, const std::int32_t* last_actions, int batch,
                         nn::Matrix& out, Eigen::Index row_offset) {
   const int n = L.n_agents;

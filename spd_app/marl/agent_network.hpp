@@ -5,6 +5,7 @@
 #include <random>
 
 #include "marl/episode.hpp"
+#include "marl/qmix_config.hpp"
 #include "nn/gru.hpp"
 #include "nn/layers.hpp"
 
@@ -15,6 +16,10 @@ struct AgentInputLayout {
   bool last_action = true, agent_id = true;
   int size() const { return obs_dim + (last_action ? n_actions : 0) + (agent_id ? n_agents : 0); }
 };
+
+// The layout a team's networks use in spec's environment under config (obs_last_action,
+// obs_agent_id): the one place that builds it, so learners, controllers and evaluation agree.
+AgentInputLayout agent_input_layout(const envs::EnvSpec& spec, const QmixConfig& config);
 
 // Rows for one step of `batch` teams: obs (batch*n x obs_dim, agent-minor), the previous actions
 // (batch*n, or null at t = 0 for zeros), into out (batch*n x layout.size()).

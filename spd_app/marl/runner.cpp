@@ -1,7 +1,9 @@
 #include "marl/runner.hpp"
 
-#include <span>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <span>
 #include <cstdint>
 #include <stdexcept>
 
@@ -75,6 +77,23 @@ int run_episode(envs::MultiAgentEnv& env, const RnnAgent& agent, Controller& con
                             episode.actions_at(t));
   laps.act();
   return t;
+}
+
+TestInfo play_test_episodes(envs::MultiAgentEnv& env, const RnnAgent& agent, Controller& controller,
+                            const RolloutOptions& options, std::mt19937_64& rng, Episode& episode, int n_episodes) {
+  TestInfo r;
+  r.episodes = n_episodes;
+  if (n_episodes <= 0) return r;
+  double s = 0.0, s2 = 0.0;
+  for (int k = 0; k < n_episodes; ++k) {
+    run_episode(env, agent, controller, options, rng, episode);
+    s += episode.episode_return;
+    s2 += double(episode.episode_return) * episode.episode_return;
+    r.wins += episode.won ? 1 : 0;
+  }
+  r.return_mean = s / n_episodes;
+  r.return_std = std::sqrt(std::max(0.0, s2 / n_episodes - r.return_mean * r.return_mean));
+  return r;
 }
 
 }  // namespace spd::marl

@@ -26,4 +26,15 @@ struct RolloutOptions {
 int run_episode(envs::MultiAgentEnv& env, const RnnAgent& agent, Controller& controller,
                 const RolloutOptions& options, std::mt19937_64& rng, Episode& episode);
 
+// What a test phase reports of its episodes.
+struct TestInfo {
+  int episodes = 0;
+  double return_mean = 0.0, return_std = 0.0;  // population std; both 0 when episodes <= 0
+  int wins = 0;  // episodes won (0 where the environment reports no wins)
+};
+
+// n_episodes episodes played one after another with run_episode (episode is scratch space).
+TestInfo play_test_episodes(envs::MultiAgentEnv& env, const RnnAgent& agent, Controller& controller,
+                            const RolloutOptions& options, std::mt19937_64& rng, Episode& episode, int n_episodes);
+
 }  // namespace spd::marl

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "envs/env_shape.hpp"
 #include "marl/binary_io.hpp"
 
 namespace spd::marl {
@@ -22,17 +23,15 @@ QmixTrainer::QmixTrainer(std::unique_ptr<envs::MultiAgentEnv> env, std::unique_p
       test_env_(std::move(test_env)),
       spec_(checked_spec(env_)),
       cfg_(config),
-      learner_(std::make_unique<QmixLearner>(spec_, config, seed)),
-      buffer_(spec_, config.buffer_size),
-      controller_(spec_, learner_->layout(), config.rnn_hidden_dim),
+      team_(spec_, config, seed),
+      controller_(spec_, team_.learner->layout(), config.rnn_hidden_dim),
       schedule_{config.epsilon_start, config.epsilon_finish, config.epsilon_anneal_time},
       rng_(seed ^ 0x9E3779B97F4A7C15ull),
       test_rng_(seed ^ 0xD1B54A32D192ED03ull),
       episode_buf_(spec_) {
   if (!test_env_) throw std::invalid_argument("QmixTrainer: no test environment");
   const envs::EnvSpec& t = test_env_->spec();
-  if (t.n_agents != spec_.n_agents || t.obs_dim != spec_.obs_dim || t.state_dim != spec_.state_dim ||
-      t.n_actions != spec_.n_actions)
+  if (!envs::same_shape(t, spec_))
     throw std::invalid_argument("QmixTrainer: the test environment's shape differs from the training one");
 }
 
@@ -41,15 +40,15 @@ EpisodeInfo QmixTrainer::train_episode() {
   opt.epsilon = schedule_.at(t_env_);  // constant within an episode, as pymarl's runner
   opt.bootstrap_time_limit = cfg_.bootstrap_time_limit;
   EpisodeInfo info;
-  info.steps = run_episode(*env_, learner_->agent(), controller_, opt, rng_, episode_buf_);
+  info.steps = run_episode(*env_, team_.learner->agent(), controller_, opt, rng_, episode_buf_);
   info.episode_return = episode_buf_.episode_return;
   info.won = episode_buf_.won;
   t_env_ += info.steps;
-  buffer_.insert(episode_buf_);
+  team_.buffer->insert(episode_buf_);
   ++episode_;
-  if (buffer_.can_sample(cfg_.batch_size)) {
-    buffer_.sample(cfg_.batch_size, rng_, batch_);
-    info.stats = learner_->train(batch_, episode_);
+  if (team_.buffer->can_sample(cfg_.batch_size)) {
+    team_.buffer->sample(cfg_.batch_size, rng_, batch_);
+    info.stats = team_.learner->train(batch_, episode_);
     info.trained = true;
   }
   return info;
@@ -60,22 +59,12 @@ bool QmixTrainer::test_due(long long test_interval) const {
 }
 
 TestInfo QmixTrainer::test(int n_episodes, double epsilon) {
-  TestInfo r;
-  r.episodes = n_episodes;
-  if (n_episodes <= 0) return r;
-  Controller ctl(spec_, learner_->layout(), cfg_.rnn_hidden_dim);
+  if (n_episodes <= 0) return TestInfo{n_episodes};
+  Controller ctl(spec_, team_.learner->layout(), cfg_.rnn_hidden_dim);
   Episode ep(test_env_->spec());
   RolloutOptions opt;
   opt.epsilon = epsilon;
-  double s = 0.0, s2 = 0.0;
-  for (int k = 0; k < n_episodes; ++k) {
-    run_episode(*test_env_, learner_->agent(), ctl, opt, test_rng_, ep);
-    s += ep.episode_return;
-    s2 += double(ep.episode_return) * ep.episode_return;
-    r.wins += ep.won ? 1 : 0;
-  }
-  r.return_mean = s / n_episodes;
-  r.return_std = std::sqrt(std::max(0.0, s2 / n_episodes - r.return_mean * r.return_mean));
+  const TestInfo r = play_test_episodes(*test_env_, team_.learner->agent(), ctl, opt, test_rng_, ep, n_episodes);
   if (epsilon == 0.0) {
     tested_once_ = true;
     last_test_t_ = t_env_;
@@ -93,8 +82,7 @@ void QmixTrainer::save(std::ostream& out) const {
   bin::write_string(out, bin::rng_text(test_rng_));
   bin::write_string(out, env_->rng_state());
   bin::write_string(out, test_env_->rng_state());
-  learner_->save(out);
-  buffer_.save(out);
+  team_.save(out);
 }
 
 void QmixTrainer::load(std::istream& in) {
@@ -107,8 +95,7 @@ void QmixTrainer::load(std::istream& in) {
   bin::set_rng(test_rng_, bin::read_string(in, "test rng"));
   env_->set_rng_state(bin::read_string(in, "env rng"));
   test_env_->set_rng_state(bin::read_string(in, "test env rng"));
-  learner_->load(in);
-  buffer_.load(in);
+  team_.load(in);
 }
 
 }  // namespace spd::marl

@@ -11,6 +11,7 @@
 #include "marl/controller.hpp"
 #include "marl/qmix_learner.hpp"
 #include "marl/runner.hpp"
+#include "marl/team.hpp"
 
 namespace spd::marl {
 
@@ -20,12 +21,6 @@ struct EpisodeInfo {
   bool trained = false;  // a gradient step followed the episode
   bool won = false;      // the task's success (EnvSpec::reports_wins; football: our goal)
   TrainStats stats;      // of that step
-};
-
-struct TestInfo {
-  int episodes = 0;
-  double return_mean = 0.0, return_std = 0.0;
-  int wins = 0;  // episodes won (0 where the environment reports no wins)
 };
 
 class QmixTrainer {
@@ -46,9 +41,9 @@ class QmixTrainer {
   long long t_env() const { return t_env_; }
   long long episodes() const { return episode_; }
   double epsilon() const { return schedule_.at(t_env_); }
-  int buffer_size() const { return buffer_.size(); }
+  int buffer_size() const { return team_.buffer->size(); }
   const envs::EnvSpec& spec() const { return spec_; }
-  QmixLearner& learner() { return *learner_; }
+  QmixLearner& learner() { return *team_.learner; }
 
   void save(std::ostream& out) const;
   void load(std::istream& in);
@@ -57,8 +52,7 @@ class QmixTrainer {
   std::unique_ptr<envs::MultiAgentEnv> env_, test_env_;
   envs::EnvSpec spec_;
   QmixConfig cfg_;
-  std::unique_ptr<QmixLearner> learner_;
-  ReplayBuffer buffer_;
+  Team team_;
   Controller controller_;
   EpsilonSchedule schedule_;
   std::mt19937_64 rng_, test_rng_;

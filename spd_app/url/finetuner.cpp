@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "envs/env_shape.hpp"
 #include "marl/binary_io.hpp"
 
 namespace spd::url {
@@ -12,9 +13,6 @@ namespace {
 const envs::EnvSpec& checked_spec(const std::unique_ptr<envs::MultiAgentEnv>& env) {
   if (!env) throw std::invalid_argument("Finetuner: no environment");
   return env->spec();
-}
-marl::AgentInputLayout layout_of(const envs::EnvSpec& s, const marl::QmixConfig& q) {
-  return marl::AgentInputLayout{s.obs_dim, s.n_actions, s.n_agents, q.obs_last_action, q.obs_agent_id};
 }
 }  // namespace
 
@@ -27,7 +25,7 @@ Finetuner::Finetuner(std::unique_ptr<envs::MultiAgentEnv> env, std::unique_ptr<e
       qmix_(qmix),
       cfg_(config),
       labels_(std::move(labels)),
-      controller_(spec_, layout_of(spec_, qmix), qmix.rnn_hidden_dim),
+      controller_(spec_, marl::agent_input_layout(spec_, qmix), qmix.rnn_hidden_dim),
       select_schedule_{config.select_epsilon_start, config.select_epsilon_finish, config.select_epsilon_anneal_time},
       main_schedule_{qmix.epsilon_start, qmix.epsilon_finish, qmix.epsilon_anneal_time},
       rng_(seed ^ 0x2545F4914F6CDD1Dull),
@@ -35,31 +33,27 @@ Finetuner::Finetuner(std::unique_ptr<envs::MultiAgentEnv> env, std::unique_ptr<e
       episode_buf_(spec_) {
   if (!test_env_) throw std::invalid_argument("Finetuner: no test environment");
   const envs::EnvSpec& t = test_env_->spec();
-  if (t.n_agents != spec_.n_agents || t.obs_dim != spec_.obs_dim || t.state_dim != spec_.state_dim ||
-      t.n_actions != spec_.n_actions)
+  if (!envs::same_shape(t, spec_))
     throw std::invalid_argument("Finetuner: the test environment's shape differs from the training one");
   if (labels_.empty()) throw std::invalid_argument("Finetuner: no candidate team");
   if (const std::string err = qmix.validate(); !err.empty()) throw std::invalid_argument(err);
   if (const std::string err = config.validate(); !err.empty()) throw std::invalid_argument(err);
   for (std::size_t k = 0; k < labels_.size(); ++k) {
-    Team team;
-    team.learner = std::make_unique<marl::QmixLearner>(spec_, qmix, seed * 1000003ull + k);
-    team.buffer = std::make_unique<marl::ReplayBuffer>(spec_, qmix.buffer_size);
-    teams_.push_back(std::move(team));
+    teams_.emplace_back(spec_, qmix, seed * 1000003ull + k);
   }
   scores_.assign(labels_.size(), 0.0);
   if (labels_.size() == 1) chosen_ = 0;  // nothing to select: train the one team from the start
 }
 
 marl::QmixLearner& Finetuner::learner(int candidate) {
-  Team& t = teams_.at(std::size_t(candidate));
+  marl::Team& t = teams_.at(std::size_t(candidate));
   if (!t.learner) throw std::logic_error("Finetuner: candidate " + std::to_string(candidate) + " was dropped");
   return *t.learner;
 }
 
 long long Finetuner::updates() const {
   long long n = dropped_updates_;
-  for (const Team& t : teams_)
+  for (const marl::Team& t : teams_)
     if (t.learner) n += t.learner->updates();
   return n;
 }
@@ -80,7 +74,7 @@ void Finetuner::choose() {
   chosen_ = leader();
   for (int k = 0; k < candidates(); ++k) {
     if (k == chosen_) continue;
-    Team& t = teams_[std::size_t(k)];
+    marl::Team& t = teams_[std::size_t(k)];
     if (t.learner) dropped_updates_ += t.learner->updates();
     t.learner.reset();
     t.buffer.reset();
@@ -97,7 +91,7 @@ FinetuneEpisode Finetuner::train_episode() {
     out.chose_now = true;
   }
   current_ = next;
-  Team& team = teams_[std::size_t(current_)];
+  marl::Team& team = teams_[std::size_t(current_)];
   marl::RolloutOptions opt;
   opt.epsilon = epsilon();
   opt.bootstrap_time_limit = qmix_.bootstrap_time_limit;
@@ -119,24 +113,19 @@ FinetuneEpisode Finetuner::train_episode() {
 std::vector<CandidateTest> Finetuner::test(int episodes) {
   std::vector<CandidateTest> out;
   marl::Episode ep(test_env_->spec());
-  marl::Controller ctl(spec_, layout_of(spec_, qmix_), qmix_.rnn_hidden_dim);
+  marl::Controller ctl(spec_, marl::agent_input_layout(spec_, qmix_), qmix_.rnn_hidden_dim);
   marl::RolloutOptions opt;  // greedy
   for (int k = 0; k < candidates(); ++k) {
     if (!teams_[std::size_t(k)].learner) continue;
+    const marl::TestInfo played =
+        marl::play_test_episodes(*test_env_, teams_[std::size_t(k)].learner->agent(), ctl, opt, test_rng_, ep, episodes);
     CandidateTest r;
     r.candidate = k;
     r.episodes = episodes;
-    double s = 0.0, s2 = 0.0, wins = 0.0;
-    for (int e = 0; e < episodes; ++e) {
-      marl::run_episode(*test_env_, teams_[std::size_t(k)].learner->agent(), ctl, opt, test_rng_, ep);
-      s += ep.episode_return;
-      s2 += double(ep.episode_return) * ep.episode_return;
-      wins += ep.won ? 1.0 : 0.0;
-    }
     if (episodes > 0) {
-      r.return_mean = s / episodes;
-      r.return_std = std::sqrt(std::max(0.0, s2 / episodes - r.return_mean * r.return_mean));
-      r.win_rate = wins / episodes;
+      r.return_mean = played.return_mean;
+      r.return_std = played.return_std;
+      r.win_rate = double(played.wins) / episodes;
       if (selecting())
         scores_[std::size_t(k)] = cfg_.reward_alpha * scores_[std::size_t(k)] + (1.0 - cfg_.reward_alpha) * r.return_mean;
     }
@@ -165,11 +154,9 @@ void Finetuner::save(std::ostream& out) const {
   bin::write_string(out, marl::bin::rng_text(test_rng_));
   bin::write_string(out, env_->rng_state());
   bin::write_string(out, test_env_->rng_state());
-  for (const Team& t : teams_) {
+  for (const marl::Team& t : teams_) {
     bin::write<std::uint8_t>(out, t.learner ? 1 : 0);
-    if (!t.learner) continue;
-    t.learner->save(out);
-    t.buffer->save(out);
+    if (t.learner) t.save(out);
   }
 }
 
@@ -196,15 +183,14 @@ void Finetuner::load(std::istream& in) {
   marl::bin::set_rng(test_rng_, bin::read_string(in, "test rng"));
   env_->set_rng_state(bin::read_string(in, "env rng"));
   test_env_->set_rng_state(bin::read_string(in, "test env rng"));
-  for (Team& t : teams_) {
+  for (marl::Team& t : teams_) {
     if (bin::read<std::uint8_t>(in, "team flag") == 0) {
       t.learner.reset();
       t.buffer.reset();
       continue;
     }
     if (!t.learner) throw std::runtime_error("checkpoint: a dropped team is present");
-    t.learner->load(in);
-    t.buffer->load(in);
+    t.load(in);
   }
 }
 

@@ -17,6 +17,7 @@
 #include "marl/controller.hpp"
 #include "marl/qmix_learner.hpp"
 #include "marl/runner.hpp"
+#include "marl/team.hpp"
 #include "url/finetune_config.hpp"
 
 namespace spd::url {
@@ -72,10 +73,6 @@ class Finetuner {
   void load(std::istream& in);
 
  private:
-  struct Team {
-    std::unique_ptr<marl::QmixLearner> learner;  // null once dropped by the selection
-    std::unique_ptr<marl::ReplayBuffer> buffer;
-  };
   void choose();
 
   std::unique_ptr<envs::MultiAgentEnv> env_, test_env_;
@@ -83,7 +80,7 @@ class Finetuner {
   marl::QmixConfig qmix_;
   FinetuneConfig cfg_;
   std::vector<int> labels_;
-  std::vector<Team> teams_;
+  std::vector<marl::Team> teams_;  // a dropped team (the selection) holds nulls
   std::vector<double> scores_;
   marl::Controller controller_;
   marl::EpsilonSchedule select_schedule_, main_schedule_;

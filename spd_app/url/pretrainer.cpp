@@ -25,19 +25,14 @@ Pretrainer::Pretrainer(std::unique_ptr<envs::MultiAgentEnv> env, const marl::Qmi
       spec_(checked_spec(env_)),
       qmix_(qmix),
       url_(url),
-      controller_(spec_, marl::AgentInputLayout{spec_.obs_dim, spec_.n_actions, spec_.n_agents, qmix.obs_last_action,
-                                                qmix.obs_agent_id},
-                  qmix.rnn_hidden_dim),
+      controller_(spec_, marl::agent_input_layout(spec_, qmix), qmix.rnn_hidden_dim),
       schedule_{qmix.epsilon_start, qmix.epsilon_finish, qmix.epsilon_anneal_time},
       rng_(seed ^ 0x5DEECE66Dull),
       episode_buf_(spec_) {
   if (const std::string err = url.validate(); !err.empty()) throw std::invalid_argument(err);
   for (int z = 0; z < url.skills; ++z) {
-    Skill s;
     // Each skill its own initialisation, as Z independently constructed learners.
-    s.learner = std::make_unique<marl::QmixLearner>(spec_, qmix, seed * 1000003ull + std::uint64_t(z));
-    s.buffer = std::make_unique<marl::ReplayBuffer>(spec_, qmix.buffer_size);
-    skills_.push_back(std::move(s));
+    skills_.emplace_back(spec_, qmix, seed * 1000003ull + std::uint64_t(z));
   }
   reward_ = make_unsupervised_reward(url, env_->synergy_nodes());
 }
@@ -109,7 +104,7 @@ SkillEpisode Pretrainer::train_episode() {
   SkillEpisode out = play(current_, schedule_.at(t_env_), true);
   t_env_ += out.steps;
   ++episode_;
-  Skill& s = skills_[std::size_t(current_)];
+  marl::Team& s = skills_[std::size_t(current_)];
   if (out.reward.rewarded) {
     s.buffer->insert(episode_buf_);
     out.inserted = true;
@@ -143,10 +138,7 @@ void Pretrainer::save(std::ostream& out) const {
   marl::bin::write<std::uint8_t>(out, tested_once_ ? 1 : 0);
   marl::bin::write_string(out, marl::bin::rng_text(rng_));
   marl::bin::write_string(out, env_->rng_state());
-  for (const Skill& s : skills_) {
-    s.learner->save(out);
-    s.buffer->save(out);
-  }
+  for (const marl::Team& s : skills_) s.save(out);
   reward_->save(out);
 }
 
@@ -163,10 +155,7 @@ void Pretrainer::load(std::istream& in) {
   tested_once_ = marl::bin::read<std::uint8_t>(in, "tested flag") != 0;
   marl::bin::set_rng(rng_, marl::bin::read_string(in, "pretrainer rng"));
   env_->set_rng_state(marl::bin::read_string(in, "env rng"));
-  for (Skill& s : skills_) {
-    s.learner->load(in);
-    s.buffer->load(in);
-  }
+  for (marl::Team& s : skills_) s.load(in);
   reward_->load(in);
 }
 

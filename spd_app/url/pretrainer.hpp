@@ -14,6 +14,7 @@
 #include "marl/controller.hpp"
 #include "marl/qmix_learner.hpp"
 #include "marl/runner.hpp"
+#include "marl/team.hpp"
 #include "url/unsupervised_reward.hpp"
 
 namespace spd::url {
@@ -63,10 +64,6 @@ class Pretrainer {
   void load(std::istream& in);
 
  private:
-  struct Skill {
-    std::unique_ptr<marl::QmixLearner> learner;
-    std::unique_ptr<marl::ReplayBuffer> buffer;
-  };
   SkillEpisode play(int skill, double epsilon, bool training);
   int next_skill();
 
@@ -74,7 +71,7 @@ class Pretrainer {
   envs::EnvSpec spec_;
   marl::QmixConfig qmix_;
   UrlConfig url_;
-  std::vector<Skill> skills_;
+  std::vector<marl::Team> skills_;
   std::unique_ptr<UnsupervisedReward> reward_;
   marl::Controller controller_;
   marl::EpsilonSchedule schedule_;

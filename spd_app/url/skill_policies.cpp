@@ -25,24 +25,17 @@ std::size_t usize(long long v) { return static_cast<std::size_t>(v); }
 
 }  // namespace
 
-fs::path skill_model_path(const fs::path& run_dir, int skill) { return model_files::skill(run_dir, skill); }
-
-marl::AgentInputLayout skill_input_layout(const envs::EnvSpec& spec, const marl::QmixConfig& qmix) {
-  return marl::AgentInputLayout{spec.obs_dim, spec.n_actions, spec.n_agents, qmix.obs_last_action, qmix.obs_agent_id};
-}
 
 EnvFactory mpe_env_factory(const envs::MpeTagConfig& mpe) {
   return [mpe](std::uint64_t seed) { return envs::make_mpe_tag(mpe, seed); };
 }
-
-fs::path finetuned_model_path(const fs::path& run_dir) { return model_files::team(run_dir); }
 
 namespace {
 
 SkillPolicies empty_policies(const envs::EnvSpec& spec, const marl::QmixConfig& qmix, int agents) {
   SkillPolicies p;
   p.spec = spec;
-  p.layout = skill_input_layout(p.spec, qmix);
+  p.layout = marl::agent_input_layout(p.spec, qmix);
   p.hidden_dim = qmix.rnn_hidden_dim;
   p.agents.reserve(usize(agents));
   return p;
@@ -66,13 +59,13 @@ SkillPolicies load_skill_policies(const fs::path& run_dir, const envs::EnvSpec& 
   if (skills < 1) throw std::invalid_argument("load_skill_policies: need at least one skill (got " +
                                               std::to_string(skills) + ")");
   SkillPolicies p = empty_policies(spec, qmix, skills);
-  for (int z = 0; z < skills; ++z) load_agent(p, skill_model_path(run_dir, z), "skill " + std::to_string(z));
+  for (int z = 0; z < skills; ++z) load_agent(p, model_files::skill(run_dir, z), "skill " + std::to_string(z));
   return p;
 }
 
 SkillPolicies load_finetuned_policy(const fs::path& run_dir, const envs::EnvSpec& spec, const marl::QmixConfig& qmix) {
   SkillPolicies p = empty_policies(spec, qmix, 1);
-  load_agent(p, finetuned_model_path(run_dir), "fine-tuned policy");
+  load_agent(p, model_files::team(run_dir), "fine-tuned policy");
   return p;
 }
 

@@ -18,6 +18,7 @@
 #include "cli/render.hpp"
 #include "envs/mpe_tag.hpp"
 #include "nn/optim.hpp"
+#include "url/model_files.hpp"
 
 namespace fs = std::filesystem;
 using namespace spd::cli;
@@ -82,12 +83,12 @@ AppConfig write_random_run(const fs::path& dir, int skills) {
   fs::create_directories(dir / "models");
   std::ofstream(dir / "config.toml") << dump_toml(config);
   const auto spec = spd::envs::make_mpe_tag(config.mpe, 0)->spec();
-  const auto layout = spd::url::skill_input_layout(spec, config.qmix);
+  const auto layout = spd::marl::agent_input_layout(spec, config.qmix);
   for (int z = 0; z < skills; ++z) {
     spd::marl::RnnAgent agent(layout.size(), config.qmix.rnn_hidden_dim, spec.n_actions);
     std::mt19937_64 rng(static_cast<std::uint64_t>(z) + 1);
     agent.reset_parameters(rng);
-    std::ofstream out(spd::url::skill_model_path(dir, z), std::ios::binary);
+    std::ofstream out(spd::url::model_files::skill(dir, z), std::ios::binary);
     spd::nn::save_parameters(out, agent.parameters());
   }
   return config;

@@ -22,6 +22,7 @@
 #include "cli/evaluation_report.hpp"
 #include "envs/mpe_tag.hpp"
 #include "nn/optim.hpp"
+#include "url/model_files.hpp"
 #include "url/evaluate.hpp"
 
 namespace fs = std::filesystem;
@@ -119,7 +120,7 @@ spd::cli::AppConfig write_random_run(const fs::path& dir, int skills, const std:
   fs::create_directories(dir / "models");
   std::ofstream(dir / "config.toml") << spd::cli::dump_toml(config);
   const spd::envs::EnvSpec spec = spd::envs::make_mpe_tag(config.mpe, 0)->spec();
-  const auto layout = skill_input_layout(spec, config.qmix);
+  const auto layout = spd::marl::agent_input_layout(spec, config.qmix);
   for (int z = 0; z < skills; ++z) {
     const int source = static_cast<std::size_t>(z) < copy_of.size() && copy_of[static_cast<std::size_t>(z)] >= 0
                            ? copy_of[static_cast<std::size_t>(z)]
@@ -127,7 +128,7 @@ spd::cli::AppConfig write_random_run(const fs::path& dir, int skills, const std:
     spd::marl::RnnAgent agent(layout.size(), config.qmix.rnn_hidden_dim, spec.n_actions);
     std::mt19937_64 rng(100 + static_cast<std::uint64_t>(source));
     agent.reset_parameters(rng);
-    std::ofstream out(skill_model_path(dir, z), std::ios::binary);
+    std::ofstream out(model_files::skill(dir, z), std::ios::binary);
     spd::nn::save_parameters(out, agent.parameters());
   }
   return config;
@@ -434,11 +435,11 @@ TEST_CASE("url: evaluate a run directory of randomly initialised agents end to e
     load_skill_policies(dir, config.mpe, wider, 3);
     FAIL("a model of the wrong width loaded");
   } catch (const std::runtime_error& e) {
-    CHECK(std::string(e.what()).find("skill 0: '" + skill_model_path(dir, 0).string() + "'") == 0);
+    CHECK(std::string(e.what()).find("skill 0: '" + model_files::skill(dir, 0).string() + "'") == 0);
   }
-  fs::remove(skill_model_path(dir, 1));
+  fs::remove(model_files::skill(dir, 1));
   CHECK_THROWS_WITH_AS(load_skill_policies(dir, config.mpe, config.qmix, 3),
-                       ("skill 1: cannot open '" + skill_model_path(dir, 1).string() + "'").c_str(),
+                       ("skill 1: cannot open '" + model_files::skill(dir, 1).string() + "'").c_str(),
                        std::runtime_error);
 }
 

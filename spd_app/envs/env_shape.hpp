@@ -1,0 +1,20 @@
+#pragma once
+// Whether two environments are interchangeable for one team's networks: the same agents,
+// observations, state and actions (episode length and win reporting may differ).
+#include <string>
+
+#include "envs/env.hpp"
+
+namespace spd::envs {
+
+inline bool same_shape(const EnvSpec& a, const EnvSpec& b) {
+  return a.n_agents == b.n_agents && a.obs_dim == b.obs_dim && a.state_dim == b.state_dim && a.n_actions == b.n_actions;
+}
+
+// "4 agents, obs 16, state 28, 5 actions", for messages about a mismatch.
+inline std::string shape_text(const EnvSpec& s) {
+  return std::to_string(s.n_agents) + " agents, obs " + std::to_string(s.obs_dim) + ", state " +
+         std::to_string(s.state_dim) + ", " + std::to_string(s.n_actions) + " actions";
+}
+
+}  // namespace spd::envs
