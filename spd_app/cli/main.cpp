@@ -132,6 +132,16 @@ int render_command(const RenderArgs& args) {
   return run_render(request);
 }
 
+// The options every long-running command ends with: --config, --run-dir, --resume and the
+// key=value overrides. run_dir_default: how the command names a run directory by default.
+void add_run_options(CLI::App* command, RunArgs& args, const std::string& run_dir_default) {
+  command->add_option("--config", args.src.config_file, "configuration file (.toml or .json)");
+  command->add_option("--run-dir", args.run_dir, "run directory (default: runs/<run.name>, or " + run_dir_default + ")");
+  command->add_flag("--resume", args.resume,
+                    "continue the run in --run-dir from its last checkpoint (overrides: run.t_max only)");
+  command->add_option("overrides", args.src.overrides, kOverridesHelp);
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"spd_app: multi-agent skill discovery (SPD) and QMIX on MPE predator-prey and football", "spd_app"};
   app.set_version_flag("--version", std::string("spd_app, built on gwot ") + gwot::version_string);
@@ -141,12 +151,7 @@ int run(int argc, char** argv) {
   RunArgs train_args;
   CLI::App* train = app.add_subcommand("train", "Train plain QMIX on the extrinsic reward");
   train->add_option("--env", train_args.src.env, "environment: mpe_tag | football (default: env.name of the configuration)");
-  train->add_option("--config", train_args.src.config_file, "configuration file (.toml or .json)");
-  train->add_option("--run-dir", train_args.run_dir,
-                    "run directory (default: runs/<run.name>, or runs/<env>-qmix-<date>-<time>)");
-  train->add_flag("--resume", train_args.resume,
-                  "continue the run in --run-dir from its last checkpoint (overrides: run.t_max only)");
-  train->add_option("overrides", train_args.src.overrides, kOverridesHelp);
+  add_run_options(train, train_args, "runs/<env>-qmix-<date>-<time>");
   train->footer(
       "Precedence: struct defaults <- env.preset <- --config <- --env <- overrides; env.preset is\n"
       "applied before every explicit mpe.* key.");
@@ -157,12 +162,7 @@ int run(int argc, char** argv) {
   pretrain->add_option("--algo", pretrain_args.src.algo, "spd | diayn | wurl (url.algorithm)");
   pretrain->add_option("--skills", pretrain_args.src.skills, "Z, the number of skills (url.skills)")
       ->check(CLI::PositiveNumber);
-  pretrain->add_option("--config", pretrain_args.src.config_file, "configuration file (.toml or .json)");
-  pretrain->add_option("--run-dir", pretrain_args.run_dir,
-                       "run directory (default: runs/<run.name>, or runs/<env>-<algo>-<date>-<time>)");
-  pretrain->add_flag("--resume", pretrain_args.resume,
-                     "continue the run in --run-dir from its last checkpoint (overrides: run.t_max only)");
-  pretrain->add_option("overrides", pretrain_args.src.overrides, kOverridesHelp);
+  add_run_options(pretrain, pretrain_args, "runs/<env>-<algo>-<date>-<time>");
   pretrain->footer(
       "Precedence: struct defaults <- env.preset (default here: spd; football: url.beta_r = 10) <-\n"
       "--config <- --env, --algo, --skills <- overrides; env.preset is applied before every\n"
@@ -178,12 +178,7 @@ int run(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   finetune->add_option("--map-style", finetune_args.src.map_style, "football map style 0-7 (football.map_style)")
       ->check(CLI::NonNegativeNumber);
-  finetune->add_option("--config", finetune_args.src.config_file, "configuration file (.toml or .json)");
-  finetune->add_option("--run-dir", finetune_args.run_dir,
-                       "run directory (default: runs/<run.name>, or runs/<env>-finetune|qmix-<date>-<time>)");
-  finetune->add_flag("--resume", finetune_args.resume,
-                     "continue the run in --run-dir from its last checkpoint (overrides: run.t_max only)");
-  finetune->add_option("overrides", finetune_args.src.overrides, kOverridesHelp);
+  add_run_options(finetune, finetune_args, "runs/<env>-finetune|qmix-<date>-<time>");
   finetune->footer(
       "Precedence: struct defaults <- the pretraining run's network shapes (and, for football,\n"
       "finetune.load_mixer/load_optim = true) <- --config <- --env, --from, --skill, --map-style <-\n"

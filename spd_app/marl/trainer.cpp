@@ -10,18 +10,11 @@
 
 namespace spd::marl {
 
-namespace {
-const envs::EnvSpec& checked_spec(const std::unique_ptr<envs::MultiAgentEnv>& env) {
-  if (!env) throw std::invalid_argument("QmixTrainer: no environment");
-  return env->spec();
-}
-}  // namespace
-
 QmixTrainer::QmixTrainer(std::unique_ptr<envs::MultiAgentEnv> env, std::unique_ptr<envs::MultiAgentEnv> test_env,
                          const QmixConfig& config, std::uint64_t seed)
     : env_(std::move(env)),
       test_env_(std::move(test_env)),
-      spec_(checked_spec(env_)),
+      spec_(envs::spec_of(env_, "QmixTrainer")),
       cfg_(config),
       team_(spec_, config, seed),
       controller_(spec_, team_.learner->layout(), config.rnn_hidden_dim),

@@ -9,19 +9,12 @@
 
 namespace spd::url {
 
-namespace {
-const envs::EnvSpec& checked_spec(const std::unique_ptr<envs::MultiAgentEnv>& env) {
-  if (!env) throw std::invalid_argument("Finetuner: no environment");
-  return env->spec();
-}
-}  // namespace
-
 Finetuner::Finetuner(std::unique_ptr<envs::MultiAgentEnv> env, std::unique_ptr<envs::MultiAgentEnv> test_env,
                      const marl::QmixConfig& qmix, const FinetuneConfig& config, std::vector<int> labels,
                      std::uint64_t seed)
     : env_(std::move(env)),
       test_env_(std::move(test_env)),
-      spec_(checked_spec(env_)),
+      spec_(envs::spec_of(env_, "Finetuner")),
       qmix_(qmix),
       cfg_(config),
       labels_(std::move(labels)),

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "envs/env_shape.hpp"
 #include "marl/binary_io.hpp"
 
 namespace spd::url {
@@ -13,9 +14,9 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 const envs::EnvSpec& checked_spec(const std::unique_ptr<envs::MultiAgentEnv>& env) {
-  if (!env) throw std::invalid_argument("Pretrainer: no environment");
+  const envs::EnvSpec& spec = envs::spec_of(env, "Pretrainer");
   if (env->synergy_nodes() < 2) throw std::invalid_argument("Pretrainer: the environment defines no synergy-graph nodes");
-  return env->spec();
+  return spec;
 }
 }  // namespace
 

@@ -1,6 +1,7 @@
 #pragma once
-// A scratch directory under the system's temp directory, removed with everything in it when the
-// test ends, and a whole-file reader.
+// What the tests of the spd_app command share: a scratch directory under the system's temp
+// directory, removed with everything in it when the test ends; a whole-file reader; running the
+// built spd_app; a substring check; the smallest networks a command's run is tested with.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -34,6 +35,14 @@ struct TempDir {
     std::filesystem::remove_all(path, ec);
   }
 };
+
+inline bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// Overrides for a short run with tiny networks, one thread and a 2-episode test phase (the leading
+// space lets it follow a command line).
+inline const std::string kTinyRun =
+    " run.threads=1 qmix.rnn_hidden_dim=8 qmix.mixing_embed_dim=4 qmix.hypernet_embed=8 qmix.batch_size=2"
+    " qmix.buffer_size=20 run.test_nepisode=2";
 
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);

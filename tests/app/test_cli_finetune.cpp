@@ -7,15 +7,10 @@
 #include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
-using spd::test::run_exe;
-using spd::test::slurp;
-using spd::test::TempDir;
+using namespace spd::test;  // the tests' own helpers (temp_dir.hpp, kill_resume.hpp)
 
 namespace {
-const std::string kSmall =
-    " run.threads=1 qmix.rnn_hidden_dim=8 qmix.mixing_embed_dim=4 qmix.hypernet_embed=8 qmix.batch_size=2"
-    " qmix.buffer_size=20 run.checkpoint_interval=400 run.test_nepisode=2";
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+const std::string kSmall = spd::test::kTinyRun + " run.checkpoint_interval=400";
 }  // namespace
 
 TEST_CASE("cli: finetune selects among pretrained skills, or fine-tunes one, or starts from scratch") {

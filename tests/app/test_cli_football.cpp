@@ -8,12 +8,9 @@
 #include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
-using spd::test::run_exe;
-using spd::test::slurp;
-using spd::test::TempDir;
+using namespace spd::test;  // the tests' own helpers (temp_dir.hpp, kill_resume.hpp)
 
 namespace {
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 std::size_t count(const std::string& text, const std::string& part) {
   std::size_t n = 0;
   for (std::size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) ++n;
@@ -25,8 +22,7 @@ TEST_CASE("cli: football pretraining, fine-tuning on a downstream map style, ren
   TempDir tmp("spd_football");
   const fs::path pre = tmp.path / "pre";
   const std::string small =
-      " run.threads=1 qmix.rnn_hidden_dim=8 qmix.mixing_embed_dim=4 qmix.hypernet_embed=8 qmix.batch_size=2"
-      " qmix.buffer_size=20 run.checkpoint_interval=400 run.test_nepisode=2 run.test_interval=300 run.log_interval=300";
+      spd::test::kTinyRun + " run.checkpoint_interval=400 run.test_interval=300 run.log_interval=300";
   std::string err;
   REQUIRE(run_exe("pretrain --env football --algo spd --skills 2 --run-dir " + pre.string() +
                       " run.t_max=600 url.t_start=200" + small,
@@ -74,9 +70,7 @@ TEST_CASE("cli: football pretraining, fine-tuning on a downstream map style, ren
 TEST_CASE("cli: train --env football and finetune from scratch (the Fig. 3 baseline) on a downstream map") {
   TempDir tmp("spd_football_qmix");
   const std::string small =
-      " run.t_max=600 run.threads=1 qmix.rnn_hidden_dim=8 qmix.mixing_embed_dim=4 qmix.hypernet_embed=8"
-      " qmix.batch_size=2 qmix.buffer_size=20 run.test_nepisode=2 run.test_interval=300 run.log_interval=300"
-      " run.checkpoint_interval=300";
+      " run.t_max=600" + spd::test::kTinyRun + " run.test_interval=300 run.log_interval=300 run.checkpoint_interval=300";
   std::string err;
   const fs::path train = tmp.path / "train";
   REQUIRE(run_exe("train --env football --run-dir " + train.string() + " football.map_style=0" + small, &err) == 0);

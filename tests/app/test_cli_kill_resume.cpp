@@ -11,11 +11,7 @@
 #include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
-using spd::test::kill_after_first_checkpoint;
-using spd::test::run_app;
-using spd::test::slurp;
-using spd::test::TempDir;
-using spd::test::without_timing;
+using namespace spd::test;  // the tests' own helpers (temp_dir.hpp, kill_resume.hpp)
 
 namespace {
 

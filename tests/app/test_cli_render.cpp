@@ -23,11 +23,7 @@
 namespace fs = std::filesystem;
 using namespace spd::cli;
 
-using spd::test::slurp;
-using spd::test::TempDir;
-using spd::test::run_exe;
-using spd::test::occurrences;
-using spd::test::well_formed;
+using namespace spd::test;  // the tests' own helpers (temp_dir.hpp, kill_resume.hpp)
 
 namespace {
 

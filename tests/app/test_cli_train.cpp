@@ -9,9 +9,7 @@
 #include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
-using spd::test::slurp;
-using spd::test::TempDir;
-using spd::test::without_timing;
+using namespace spd::test;  // the tests' own helpers (temp_dir.hpp, kill_resume.hpp)
 
 namespace {
 

@@ -30,9 +30,7 @@ using namespace spd::url;
 using spd::cli::evaluation_json;
 using spd::cli::evaluation_markdown;
 
-using spd::test::slurp;
-using spd::test::TempDir;
-using spd::test::run_exe;
+using namespace spd::test;  // the tests' own helpers (temp_dir.hpp, kill_resume.hpp)
 
 namespace {
 
