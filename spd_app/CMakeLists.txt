@@ -1,5 +1,6 @@
 # spd_app: the SPD pipeline. One static library per layer, linked in dependency order
-#   nn (Eigen) <- marl (nn, envs) <- url (marl, libgwot) <- cli (everything + CLI11, toml++, json)
+#   common (headers) <- nn (Eigen), envs <- marl (nn, envs) <- url (marl, libgwot)
+#   <- cli (everything + CLI11, toml++, json)
 # Sources are globbed per layer folder so each layer owns its file list.
 find_package(CLI11 2.1 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -24,8 +25,9 @@ function(spd_layer name)
   endif()
 endfunction()
 
-spd_layer(nn Eigen3::Eigen OpenMP::OpenMP_CXX)
-spd_layer(envs nlohmann_json::nlohmann_json)
+spd_layer(common)  # header-only conventions every layer shares (common/validity.hpp)
+spd_layer(nn spd_common Eigen3::Eigen OpenMP::OpenMP_CXX)
+spd_layer(envs spd_common nlohmann_json::nlohmann_json)
 spd_layer(marl spd_nn spd_envs)
 spd_layer(url spd_marl gwot::gwot_static)
 spd_layer(cli spd_url PkgConfig::TOMLPLUSPLUS nlohmann_json::nlohmann_json CLI11::CLI11)

@@ -1,4 +1,5 @@
 // Validation and resolution of AppConfig: which source wins, and what a valid run is.
+#include "common/validity.hpp"
 #include "cli/config.hpp"
 
 #include <algorithm>
@@ -31,7 +32,10 @@ bool is_name_char(char c) {
 
 }  // namespace
 
-std::string RunConfig::validate() const {
+bool RunConfig::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
+void RunConfig::validate() const { throw_if_problem(first_problem()); }
+
+std::string RunConfig::first_problem() const {
   // The name becomes a directory under runs/: one path component, nothing a shell or another
   // file system would have trouble with.
   if (!std::all_of(name.begin(), name.end(), is_name_char))
@@ -48,8 +52,11 @@ std::string RunConfig::validate() const {
   return {};
 }
 
-std::string AppConfig::validate() const {
-  if (std::string m = run.validate(); !m.empty()) return m;
+bool AppConfig::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
+void AppConfig::validate() const { throw_if_problem(first_problem()); }
+
+std::string AppConfig::first_problem() const {
+  if (std::string m; !run.is_valid(&m)) return m;
   if (env.name != "mpe_tag" && env.name != "football")
     return "env.name must be mpe_tag or football (got '" + env.name + "')";
   const auto& presets = preset_names();
@@ -57,9 +64,9 @@ std::string AppConfig::validate() const {
     return "env.preset must be one of simple_tag_v2, spd, spd_downstream (got '" + env.preset + "')";
   if (std::string m = mpe.validate(); !m.empty()) return with_section("mpe", m);
   if (std::string m = football.validate(); !m.empty()) return with_section("football", m);
-  if (std::string m = qmix.validate(); !m.empty()) return with_section("qmix", m);
-  if (std::string m = url.validate(); !m.empty()) return with_section("url", m);
-  if (std::string m = finetune.validate(); !m.empty()) return with_section("finetune", m);
+  if (std::string m; !qmix.is_valid(&m)) return with_section("qmix", m);
+  if (std::string m; !url.is_valid(&m)) return with_section("url", m);
+  if (std::string m; !finetune.is_valid(&m)) return with_section("finetune", m);
   return {};
 }
 
@@ -97,7 +104,7 @@ AppConfig resolve_config(std::span<const Assignment> assignments) {
 }
 
 void require_valid(const AppConfig& config) {
-  if (std::string m = config.validate(); !m.empty()) throw UsageError("invalid configuration: " + m);
+  if (std::string m; !config.is_valid(&m)) throw UsageError("invalid configuration: " + m);
 }
 
 AppConfig load_config(const std::optional<std::filesystem::path>& file, std::span<const std::string> overrides) {

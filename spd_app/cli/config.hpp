@@ -34,7 +34,13 @@ struct RunConfig {
   long long checkpoint_interval = 50000;
   int keep_checkpoints = 2;             // newest checkpoints kept; older ones are deleted
   int threads = 0;                      // 0 = all cores
-  std::string validate() const;         // empty when valid, else a message naming the key
+  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
+  // throws std::invalid_argument with it.
+  bool is_valid(std::string* why = nullptr) const;
+  void validate() const;
+
+ private:
+  std::string first_problem() const;
 };
 
 struct EnvSelection {
@@ -51,7 +57,13 @@ struct AppConfig {
   marl::QmixConfig qmix;
   url::UrlConfig url;  // unsupervised pretraining (the pretrain and evaluate commands)
   url::FinetuneConfig finetune;  // downstream fine-tuning from pretrained skills (finetune)
-  std::string validate() const;  // empty when valid, else a message naming the key
+  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
+  // throws std::invalid_argument with it.
+  bool is_valid(std::string* why = nullptr) const;
+  void validate() const;
+
+ private:
+  std::string first_problem() const;
 };
 
 // env.preset names, and the mpe.* values one gives (throws UsageError for an unknown name).

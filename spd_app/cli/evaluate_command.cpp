@@ -35,7 +35,7 @@ void write_output(const fs::path& file, const std::string& text) {
 
 int run_evaluate(const EvaluateRequest& request) {
   if (request.runs.empty()) throw UsageError("evaluate: no runs given");
-  if (std::string m = request.options.validate(); !m.empty()) throw UsageError("evaluate: " + m);
+  if (std::string m; !request.options.is_valid(&m)) throw UsageError("evaluate: " + m);
   check_output(request.out, request.force, "--out");
   check_output(request.json, request.force, "--json");
   if (!request.out.empty() && request.out == request.json)

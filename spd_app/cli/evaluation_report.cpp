@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/text_format.hpp"
+
 namespace spd::cli {
 
 using namespace spd::url;
@@ -31,12 +33,7 @@ std::string fixed(double v, int decimals) {
   return text;
 }
 
-std::string significant(double v) {
-  if (!std::isfinite(v)) return "n/a";
-  char text[64];
-  std::snprintf(text, sizeof text, "%.4g", v);
-  return text;
-}
+std::string significant(double v) { return std::isfinite(v) ? format_significant(v) : "n/a"; }
 
 std::string plus_minus(const MeanStd& m, int decimals) {
   if (!std::isfinite(m.mean)) return "n/a";

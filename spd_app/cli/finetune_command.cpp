@@ -12,6 +12,7 @@
 #include "cli/loop_state.hpp"
 #include "cli/progress.hpp"
 #include "cli/team_models.hpp"
+#include "cli/text_format.hpp"
 #include "cli/training_loop.hpp"
 #include "envs/env_shape.hpp"
 #include "url/finetuner.hpp"
@@ -27,11 +28,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double ratio(double sum, long long n) { return n > 0 ? sum / double(n) : kNaN; }
 
-std::string short_number(double v) {  // for log lines; the metrics keep every digit
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
 
 // Training statistics since the last metrics row (part of a checkpoint).
 struct Window {
@@ -162,7 +158,7 @@ class FinetuneTask final : public TrainingTask {
     if (e.chose_now) {
       std::string scores;
       for (int k = 0; k < candidates_; ++k)
-        scores += (k ? ", " : "") + std::to_string(ft_.label(k)) + ": " + short_number(ft_.scores()[std::size_t(k)]);
+        scores += (k ? ", " : "") + std::to_string(ft_.label(k)) + ": " + format_significant(ft_.scores()[std::size_t(k)]);
       log.log("selection done at t_env " + std::to_string(ft_.t_env() - e.steps) + ": skill " +
               std::to_string(ft_.label(ft_.chosen())) + " continues (scores " + scores + ")");
     }
@@ -215,9 +211,9 @@ class FinetuneTask final : public TrainingTask {
       last_test_[std::size_t(t.candidate)] = t.return_mean;
       if (t.candidate == leader) { test_return_ = t.return_mean; test_std_ = t.return_std; test_win_ = t.win_rate; }
     }
-    std::string line = "t_env " + std::to_string(ft_.t_env()) + ": greedy test return " + short_number(test_return_) +
-                       (wins_ ? ", win rate " + short_number(test_win_) : std::string()) + ", epsilon " +
-                       short_number(ft_.epsilon());
+    std::string line = "t_env " + std::to_string(ft_.t_env()) + ": greedy test return " + format_significant(test_return_) +
+                       (wins_ ? ", win rate " + format_significant(test_win_) : std::string()) + ", epsilon " +
+                       format_significant(ft_.epsilon());
     if (ft_.selecting()) line += " (selecting; leader skill " + std::to_string(ft_.label(leader)) + ")";
     log.log(line);
   }

@@ -19,6 +19,12 @@ std::string format_double(double value) {
   return std::string(buffer, result.ptr);
 }
 
+std::string format_significant(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", value);
+  return text;
+}
+
 std::string toml_quote(std::string_view text) {
   std::string out = "\"";
   for (const char c : text) {

@@ -8,6 +8,9 @@ namespace spd::cli {
 // Shortest text that reads back as the same double ("0.001", "1e-08", "3"); "nan", "inf",
 // "-inf" for the non-finite values.
 std::string format_double(double value);
+// Four significant digits ("0.0123", "1.235e+05"), for log lines and reports; the metrics
+// files keep every digit (format_double).
+std::string format_significant(double value);
 // A TOML basic string: quotes, backslash escapes, \uXXXX for control characters.
 std::string toml_quote(std::string_view text);
 // A JSON string literal (same escapes as TOML's basic strings; they coincide).

@@ -2,9 +2,14 @@
 
 #include <cmath>
 
+#include "common/validity.hpp"
+
 namespace spd::marl {
 
-std::string QmixConfig::validate() const {
+bool QmixConfig::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
+void QmixConfig::validate() const { throw_if_problem(first_problem()); }
+
+std::string QmixConfig::first_problem() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (rnn_hidden_dim < 1) return "qmix.rnn_hidden_dim must be >= 1";
   if (mixing_embed_dim < 1) return "qmix.mixing_embed_dim must be >= 1";

@@ -32,7 +32,13 @@ struct QmixConfig {
   int epsilon_anneal_time = 100000;
   // Time-limit ends: terminal as the reference stores them (false), or bootstrapped (true).
   bool bootstrap_time_limit = false;
-  std::string validate() const;  // empty when valid, else a message naming the field
+  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
+  // throws std::invalid_argument with it.
+  bool is_valid(std::string* why = nullptr) const;
+  void validate() const;
+
+ private:
+  std::string first_problem() const;
 };
 
 }  // namespace spd::marl

@@ -35,7 +35,7 @@ nn::ParameterList concat(nn::ParameterList a, const nn::ParameterList& b) {
 
 QmixLearner::QmixLearner(const envs::EnvSpec& spec, const QmixConfig& config, std::uint64_t seed)
     : spec_(spec), cfg_(config) {
-  if (const std::string err = config.validate(); !err.empty()) throw std::invalid_argument(err);
+  config.validate();
   layout_ = agent_input_layout(spec, config);
   agent_ = RnnAgent(layout_.size(), config.rnn_hidden_dim, spec.n_actions);
   mixer_ = nn::QMixer(spec.n_agents, spec.state_dim, config.mixing_embed_dim, config.hypernet_embed);

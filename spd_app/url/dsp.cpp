@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/validity.hpp"
 #include "url/synergy_graph.hpp"
 
 namespace spd::url {
@@ -18,7 +19,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 }  // namespace
 
-std::string DspOptions::validate() const {
+bool DspOptions::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
+void DspOptions::validate() const { throw_if_problem(first_problem()); }
+
+std::string DspOptions::first_problem() const {
   if (repeats < 1) return "d_sp repeats must be >= 1 (got " + std::to_string(repeats) + ")";
   if (samples < 1) return "d_sp samples must be >= 1 (got " + std::to_string(samples) + ")";
   std::string why;
@@ -27,8 +31,8 @@ std::string DspOptions::validate() const {
 }
 
 DspResult synergy_pattern_discrepancy(const EvaluationData& data, const DspOptions& options) {
-  if (std::string m = data.validate(); !m.empty()) throw std::invalid_argument("synergy_pattern_discrepancy: " + m);
-  if (std::string m = options.validate(); !m.empty()) throw std::invalid_argument("synergy_pattern_discrepancy: " + m);
+  if (std::string m; !data.is_valid(&m)) throw std::invalid_argument("synergy_pattern_discrepancy: " + m);
+  if (std::string m; !options.is_valid(&m)) throw std::invalid_argument("synergy_pattern_discrepancy: " + m);
   for (std::size_t z = 0; z < data.skills.size(); ++z)
     if (data.skills[z].steps() < options.samples)
       throw std::invalid_argument("synergy_pattern_discrepancy: skill " + std::to_string(z) + " has " +

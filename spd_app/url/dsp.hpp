@@ -21,7 +21,13 @@ struct DspOptions {
   // numerics and per-problem stopping. set.gw.numerics decides which numerics give d_sp; the
   // other is computed on the same draws too (DspResult::d_sp_numerics_safe, d_sp_numerics_reference).
   gwot::GraphSetOptions set = {};
-  std::string validate() const;
+  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
+  // throws std::invalid_argument with it.
+  bool is_valid(std::string* why = nullptr) const;
+  void validate() const;
+
+ private:
+  std::string first_problem() const;
 };
 
 struct DspResult {

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/validity.hpp"
 #include "nn/optim.hpp"
 #include "url/discriminator.hpp"
 #include "url/sampling.hpp"
@@ -32,7 +33,10 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
 
 }  // namespace
 
-std::string DsrOptions::validate() const {
+bool DsrOptions::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
+void DsrOptions::validate() const { throw_if_problem(first_problem()); }
+
+std::string DsrOptions::first_problem() const {
   if (steps < 1) return "DSR steps must be >= 1 (got " + std::to_string(steps) + ")";
   if (batch < 1) return "DSR batch must be >= 1 (got " + std::to_string(batch) + ")";
   if (hidden < 1) return "DSR hidden width must be >= 1 (got " + std::to_string(hidden) + ")";
@@ -121,8 +125,8 @@ double fraction_correct(const std::vector<char>& correct) {
 }  // namespace
 
 DsrResult discriminator_success_rate(const EvaluationData& data, const DsrOptions& options) {
-  if (std::string m = data.validate(); !m.empty()) throw std::invalid_argument("discriminator_success_rate: " + m);
-  if (std::string m = options.validate(); !m.empty()) throw std::invalid_argument("discriminator_success_rate: " + m);
+  if (std::string m; !data.is_valid(&m)) throw std::invalid_argument("discriminator_success_rate: " + m);
+  if (std::string m; !options.is_valid(&m)) throw std::invalid_argument("discriminator_success_rate: " + m);
   const int Z = static_cast<int>(data.skills.size());
   DsrResult r;
   std::mt19937_64 rng(options.seed);

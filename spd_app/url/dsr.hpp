@@ -16,7 +16,13 @@ struct DsrOptions {
   double lr = 3e-4;      // Adam
   double heldout_fraction = 0.2;  // episodes of each skill kept out of the held-out fit
   std::uint64_t seed = 0;
-  std::string validate() const;
+  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
+  // throws std::invalid_argument with it.
+  bool is_valid(std::string* why = nullptr) const;
+  void validate() const;
+
+ private:
+  std::string first_problem() const;
 };
 
 struct DsrResult {

@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "common/validity.hpp"
+
 namespace spd::url {
 
 namespace {
@@ -49,17 +51,21 @@ class Stopwatch {
 
 }  // namespace
 
-std::string EvaluateOptions::validate() const {
+bool EvaluateOptions::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
+void EvaluateOptions::validate() const { throw_if_problem(first_problem()); }
+
+std::string EvaluateOptions::first_problem() const {
   if (episodes < 1) return "episodes must be >= 1 (got " + std::to_string(episodes) + ")";
   if (threads < 0) return "threads must be >= 0 (got " + std::to_string(threads) + ")";
-  if (std::string m = dsr.validate(); !m.empty()) return m;
-  return dsp.validate();
+  if (std::string m; !dsr.is_valid(&m)) return m;
+  if (std::string m; !dsp.is_valid(&m)) return m;
+  return {};
 }
 
 RunEvaluation evaluate_samples(const EvaluationData& data, const EvaluateOptions& options, std::uint64_t eval_seed,
                                const ProgressNote& note) {
-  if (std::string m = options.validate(); !m.empty()) throw std::invalid_argument("evaluate: " + m);
-  if (std::string m = data.validate(); !m.empty()) throw std::invalid_argument("evaluate: " + m);
+  if (std::string m; !options.is_valid(&m)) throw std::invalid_argument("evaluate: " + m);
+  if (std::string m; !data.is_valid(&m)) throw std::invalid_argument("evaluate: " + m);
   RunEvaluation r;
   r.eval_seed = eval_seed;
   r.skills = static_cast<int>(data.skills.size());
@@ -85,7 +91,7 @@ RunEvaluation evaluate_samples(const EvaluationData& data, const EvaluateOptions
 
 RunEvaluation evaluate_skills(const SkillPolicies& policies, const EnvFactory& make_env,
                               const EvaluateOptions& options, std::uint64_t eval_seed, const ProgressNote& note) {
-  if (std::string m = options.validate(); !m.empty()) throw std::invalid_argument("evaluate: " + m);
+  if (std::string m; !options.is_valid(&m)) throw std::invalid_argument("evaluate: " + m);
   Stopwatch clock;
   const EvaluationData data = collect_greedy_samples(policies, make_env, options.episodes, eval_seed, options.threads);
   if (note)

@@ -36,7 +36,13 @@ struct EvaluateOptions {
   DsrOptions dsr;     // its seed is derived from the evaluation seed
   DspOptions dsp;     // its seed is derived from the evaluation seed
   int threads = 0;    // episode collection (0: all cores)
-  std::string validate() const;
+  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
+  // throws std::invalid_argument with it.
+  bool is_valid(std::string* why = nullptr) const;
+  void validate() const;
+
+ private:
+  std::string first_problem() const;
 };
 
 // Told a line after each phase (episodes, DSR, d_sp) with what it did and how long it took.

@@ -2,9 +2,14 @@
 
 #include <cmath>
 
+#include "common/validity.hpp"
+
 namespace spd::url {
 
-std::string FinetuneConfig::validate() const {
+bool FinetuneConfig::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
+void FinetuneConfig::validate() const { throw_if_problem(first_problem()); }
+
+std::string FinetuneConfig::first_problem() const {
   if (skill < -1) return "finetune.skill must be -1 (select among all skills) or a skill index >= 0";
   if (skill >= 0 && from.empty()) return "finetune.skill needs finetune.from (a pretraining run directory)";
   if (judge_t < 0) return "finetune.judge_t must be >= 0";

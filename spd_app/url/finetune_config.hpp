@@ -21,7 +21,13 @@ struct FinetuneConfig {
   // neither for MPE; the command picks those defaults by environment).
   bool load_mixer = false;
   bool load_optim = false;
-  std::string validate() const;      // empty when valid, else a message naming the key
+  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
+  // throws std::invalid_argument with it.
+  bool is_valid(std::string* why = nullptr) const;
+  void validate() const;
+
+ private:
+  std::string first_problem() const;
 };
 
 }  // namespace spd::url

@@ -29,8 +29,8 @@ Finetuner::Finetuner(std::unique_ptr<envs::MultiAgentEnv> env, std::unique_ptr<e
   if (!envs::same_shape(t, spec_))
     throw std::invalid_argument("Finetuner: the test environment's shape differs from the training one");
   if (labels_.empty()) throw std::invalid_argument("Finetuner: no candidate team");
-  if (const std::string err = qmix.validate(); !err.empty()) throw std::invalid_argument(err);
-  if (const std::string err = config.validate(); !err.empty()) throw std::invalid_argument(err);
+  qmix.validate();
+  config.validate();
   for (std::size_t k = 0; k < labels_.size(); ++k) {
     teams_.emplace_back(spec_, qmix, seed * 1000003ull + k);
   }

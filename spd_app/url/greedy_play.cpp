@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/validity.hpp"
 #include "url/synergy_graph.hpp"
 
 namespace spd::url {
@@ -46,7 +47,10 @@ int play_greedy_episode(envs::MultiAgentEnv& env, const marl::RnnAgent& agent, m
   return t;
 }
 
-std::string EvaluationData::validate() const {
+bool EvaluationData::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
+void EvaluationData::validate() const { throw_if_problem(first_problem()); }
+
+std::string EvaluationData::first_problem() const {
   if (nodes < 1) return "the environment has no synergy-graph nodes";
   if (skills.size() < 2) return "need at least 2 skills (got " + std::to_string(skills.size()) + ")";
   for (std::size_t z = 0; z < skills.size(); ++z) {

@@ -30,7 +30,13 @@ struct SkillSamples {
 struct EvaluationData {
   int nodes = 0;
   std::vector<SkillSamples> skills;
-  std::string validate() const;  // empty when usable, else what is wrong
+  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
+  // throws std::invalid_argument with it.
+  bool is_valid(std::string* why = nullptr) const;
+  void validate() const;
+
+ private:
+  std::string first_problem() const;
 };
 
 // `episodes` greedy episodes of every skill. Every skill plays from the same start states (the

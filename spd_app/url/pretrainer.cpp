@@ -30,7 +30,7 @@ Pretrainer::Pretrainer(std::unique_ptr<envs::MultiAgentEnv> env, const marl::Qmi
       schedule_{qmix.epsilon_start, qmix.epsilon_finish, qmix.epsilon_anneal_time},
       rng_(seed ^ 0x5DEECE66Dull),
       episode_buf_(spec_) {
-  if (const std::string err = url.validate(); !err.empty()) throw std::invalid_argument(err);
+  url.validate();
   for (int z = 0; z < url.skills; ++z) {
     // Each skill its own initialisation, as Z independently constructed learners.
     skills_.emplace_back(spec_, qmix, seed * 1000003ull + std::uint64_t(z));

@@ -37,7 +37,7 @@ namespace {
 // Checked before any member is built, so a bad config is reported by its key rather than by
 // whichever member fails first.
 const UrlConfig& checked(const UrlConfig& config, int nodes) {
-  if (const std::string why = config.validate(); !why.empty()) throw std::invalid_argument("SpdReward: " + why);
+  if (std::string why; !config.is_valid(&why)) throw std::invalid_argument("SpdReward: " + why);
   if (config.algorithm != Algorithm::Spd) throw std::invalid_argument("SpdReward: url.algorithm is not spd");
   if (nodes < 1 || nodes > 16)
     throw std::invalid_argument("SpdReward: graphs of " + std::to_string(nodes) +

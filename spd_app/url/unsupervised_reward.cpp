@@ -10,7 +10,7 @@
 namespace spd::url {
 
 std::unique_ptr<UnsupervisedReward> make_unsupervised_reward(const UrlConfig& config, int nodes) {
-  if (const std::string why = config.validate(); !why.empty())
+  if (std::string why; !config.is_valid(&why))
     throw std::invalid_argument("make_unsupervised_reward: " + why);
   switch (config.algorithm) {
     case Algorithm::Spd: return std::make_unique<SpdReward>(config, nodes);

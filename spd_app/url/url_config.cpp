@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "common/validity.hpp"
+
 namespace spd::url {
 
 namespace {
@@ -18,7 +20,10 @@ bool positive(double v) { return std::isfinite(v) && v > 0.0; }
 
 }  // namespace
 
-std::string UrlConfig::validate() const {
+bool UrlConfig::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
+void UrlConfig::validate() const { throw_if_problem(first_problem()); }
+
+std::string UrlConfig::first_problem() const {
   const bool spd = algorithm == Algorithm::Spd;
   if (algorithm != Algorithm::Spd && algorithm != Algorithm::Diayn && algorithm != Algorithm::Wurl)
     return "url.algorithm is not one of spd, diayn, wurl";

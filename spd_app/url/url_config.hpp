@@ -51,7 +51,13 @@ struct UrlConfig {
   // WURL
   int wurl_projections = 5;
   WurlRewards wurl_rewards = WurlRewards::Aligned;
-  std::string validate() const;       // empty when valid, else a message naming the key
+  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
+  // throws std::invalid_argument with it.
+  bool is_valid(std::string* why = nullptr) const;
+  void validate() const;
+
+ private:
+  std::string first_problem() const;
 };
 
 }  // namespace spd::url

@@ -14,7 +14,7 @@ namespace bin = spd::marl::bin;
 namespace {
 
 const UrlConfig& checked(const UrlConfig& config, int nodes) {
-  if (const std::string why = config.validate(); !why.empty()) throw std::invalid_argument("WurlReward: " + why);
+  if (std::string why; !config.is_valid(&why)) throw std::invalid_argument("WurlReward: " + why);
   if (config.algorithm != Algorithm::Wurl) throw std::invalid_argument("WurlReward: url.algorithm is not wurl");
   if (nodes < 1) throw std::invalid_argument("WurlReward: nodes must be >= 1");
   return config;

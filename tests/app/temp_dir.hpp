@@ -1,7 +1,7 @@
 #pragma once
 // What the tests of the spd_app command share: a scratch directory under the system's temp
 // directory, removed with everything in it when the test ends; a whole-file reader; running the
-// built spd_app; a substring check; the smallest networks a command's run is tested with.
+// built spd_app; a substring check; a configuration's first problem; the smallest networks a command's run is tested with.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -35,6 +35,14 @@ struct TempDir {
     std::filesystem::remove_all(path, ec);
   }
 };
+
+// The first problem x.is_valid reports, "" when x is valid (the validity convention:
+// common/validity.hpp), so tests can compare messages.
+template <class T>
+std::string problem_of(const T& x) {
+  std::string why;
+  return x.is_valid(&why) ? std::string() : why;
+}
 
 inline bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 

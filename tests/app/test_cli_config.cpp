@@ -77,7 +77,7 @@ std::string other_value(const ConfigKey& k, const AppConfig& c) {
 
 TEST_CASE("cli: config defaults are the struct defaults with the default preset") {
   const AppConfig c;
-  CHECK(c.validate() == "");
+  CHECK(problem_of(c) == "");
   CHECK(c.run.seed == 1);
   CHECK(c.run.t_max == 200000);
   CHECK(c.run.keep_checkpoints == 2);
@@ -338,7 +338,7 @@ TEST_CASE("cli: validation errors name the key") {
   CHECK(invalid("run.name=..") == "invalid configuration: run.name must not be '.' or '..'");
   AppConfig c;
   c.env.preset = "other";
-  CHECK(c.validate() == "env.preset must be one of simple_tag_v2, spd, spd_downstream (got 'other')");
+  CHECK(problem_of(c) == "env.preset must be one of simple_tag_v2, spd, spd_downstream (got 'other')");
 }
 
 TEST_CASE("cli: the TOML dump lists every key with its doc and reads back identically") {
@@ -496,7 +496,7 @@ TEST_CASE("cli: every named configuration in configs/ loads and is valid") {
     if (entry.path().extension() != ".toml") continue;
     CAPTURE(entry.path().string());
     const AppConfig c = resolve_config(read_config_file(entry.path()));
-    CHECK(c.validate() == "");
+    CHECK(problem_of(c) == "");
     // The paper's configurations and the Table 1 preset compute what the reference computes
     // (docs/unsupervised-rewards.md, "GW numerics"); the main job's quick one keeps the defaults.
     const std::string name = entry.path().filename().string();

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "temp_dir.hpp"
 #include "url/diayn_reward.hpp"
 #include "url/spd_reward.hpp"
 #include "url/unsupervised_reward.hpp"
@@ -18,7 +19,7 @@ std::string why(const std::function<void(UrlConfig&)>& edit, Algorithm a = Algor
   UrlConfig c;
   c.algorithm = a;
   edit(c);
-  return c.validate();
+  return spd::test::problem_of(c);
 }
 
 }  // namespace

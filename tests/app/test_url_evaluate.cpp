@@ -114,7 +114,7 @@ spd::cli::AppConfig write_random_run(const fs::path& dir, int skills, const std:
   a.push_back(spd::cli::parse_override("url.skills=" + std::to_string(skills)));
   a.push_back(spd::cli::parse_override("url.algorithm=diayn"));
   const spd::cli::AppConfig config = spd::cli::resolve_config(a);
-  REQUIRE(config.validate() == "");
+  REQUIRE(problem_of(config) == "");
   fs::create_directories(dir / "models");
   std::ofstream(dir / "config.toml") << spd::cli::dump_toml(config);
   const spd::envs::EnvSpec spec = spd::envs::make_mpe_tag(config.mpe, 0)->spec();
@@ -383,7 +383,7 @@ TEST_CASE("url: evaluate a run directory of randomly initialised agents end to e
   REQUIRE(run.policies.agents.size() == 3);
 
   const EvaluationData d = collect_greedy_samples(run.policies, config.mpe, 4, 11, 2);
-  CHECK(d.validate() == "");
+  CHECK(problem_of(d) == "");
   CHECK(d.nodes == 4);
   REQUIRE(d.skills.size() == 3);
   CHECK(d.skills[0].steps() == 4 * config.mpe.episode_limit);

@@ -5,6 +5,7 @@
 
 #include <sstream>
 
+#include "temp_dir.hpp"
 #include "tiny_qmix.hpp"
 #include "toy_env.hpp"
 #include "url/finetuner.hpp"
@@ -161,16 +162,18 @@ TEST_CASE("url: a restored finetuner continues exactly as the uninterrupted one"
 
 TEST_CASE("url: finetune configuration errors name the key") {
   url::FinetuneConfig f;
-  CHECK(f.validate().empty());
+  CHECK(spd::test::problem_of(f).empty());
   f.skill = 2;
-  CHECK(f.validate().find("finetune.from") != std::string::npos);
+  CHECK(spd::test::problem_of(f).find("finetune.from") != std::string::npos);
   f = {};
   f.reward_alpha = 1.0;
-  CHECK(f.validate().find("finetune.reward_alpha") != std::string::npos);
+  CHECK(spd::test::problem_of(f).find("finetune.reward_alpha") != std::string::npos);
   f = {};
   f.load_mixer = true;
-  CHECK(f.validate().find("finetune.load_mixer") != std::string::npos);
+  CHECK(spd::test::problem_of(f).find("finetune.load_mixer") != std::string::npos);
   f = {};
   f.select_epsilon_start = 1.5;
-  CHECK(f.validate().find("finetune.select_epsilon_start") != std::string::npos);
+  CHECK(spd::test::problem_of(f).find("finetune.select_epsilon_start") != std::string::npos);
+  CHECK_FALSE(f.is_valid());
+  CHECK_THROWS_WITH_AS(f.validate(), doctest::Contains("finetune.select_epsilon_start"), std::invalid_argument);
 }
