@@ -18,10 +18,7 @@ namespace gwot::detail {
 bool lsa_hungarian(const double* cost, Index nr, Index nc, Index ld, Index* row_to_col,
                    Index* col_to_row, double* u_out, double* v_out) {
   constexpr double inf = std::numeric_limits<double>::infinity();
-  std::fill(row_to_col, row_to_col + nr, Index(-1));
-  std::fill(col_to_row, col_to_row + nc, Index(-1));
-  std::fill(u_out, u_out + nr, 0.0);
-  std::fill(v_out, v_out + nc, 0.0);
+  clear_assignment(nr, nc, row_to_col, col_to_row, u_out, v_out);
   if (nr == 0) return true;
 
   // 1-based columns, column 0 virtual; owner[j] is the 1-based row matched to column j.

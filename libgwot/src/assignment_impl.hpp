@@ -12,9 +12,21 @@
 // through allowed entries exists; the outputs are then unspecified.
 #pragma once
 
+#include <algorithm>
+
 #include "gwot/types.hpp"
 
 namespace gwot::detail {
+
+/// The empty matching with zero duals, where the rectangular solvers start from (and what
+/// they return for nr == 0).
+inline void clear_assignment(Index nr, Index nc, Index* row_to_col, Index* col_to_row, double* u,
+                             double* v) {
+  std::fill(row_to_col, row_to_col + nr, Index(-1));
+  std::fill(col_to_row, col_to_row + nc, Index(-1));
+  std::fill(u, u + nr, 0.0);
+  std::fill(v, v + nc, 0.0);
+}
 
 /// LAPJV for a square n x n matrix with all entries finite.
 bool lsa_jonker_volgenant(const double* cost, Index n, Index ld, Index* row_to_col,

@@ -23,10 +23,7 @@ namespace gwot::detail {
 bool lsa_shortest_augmenting_path(const double* cost, Index nr, Index nc, Index ld,
                                   Index* row_to_col, Index* col_to_row, double* u, double* v) {
   constexpr double inf = std::numeric_limits<double>::infinity();
-  std::fill(row_to_col, row_to_col + nr, Index(-1));
-  std::fill(col_to_row, col_to_row + nc, Index(-1));
-  std::fill(u, u + nr, 0.0);
-  std::fill(v, v + nc, 0.0);
+  clear_assignment(nr, nc, row_to_col, col_to_row, u, v);
   if (nr == 0) return true;
 
   const std::size_t ncols = static_cast<std::size_t>(nc);

@@ -34,6 +34,7 @@
 #include "batched_block.hpp"
 #include "batched_lanes.hpp"
 #include "batched_log_domain.hpp"
+#include "option_rules.hpp"
 #include "validate.hpp"
 
 namespace gwot {
@@ -61,18 +62,13 @@ std::string_view to_string(BatchedNumerics n) noexcept {
 }
 
 bool BatchedGWOptions::is_valid(std::string* why) const {
-  auto fail = [&](const char* msg) {
-    if (why) *why = msg;
-    return false;
-  };
-  if (!(beta > 0) || !std::isfinite(beta)) return fail("beta must be finite and > 0");
-  if (outer_iter < 1) return fail("outer_iter must be >= 1");
-  if (inner_iter < 1) return fail("inner_iter must be >= 1");
-  if (!(outer_tol >= 0) || !std::isfinite(outer_tol)) return fail("outer_tol must be finite and >= 0");
-  if (!(inner_tol >= 0) || !std::isfinite(inner_tol)) return fail("inner_tol must be finite and >= 0");
-  if (num_threads < 0) return fail("num_threads must be >= 0 (0 = OpenMP default)");
-  if (parallel_min_problems < 0) return fail("parallel_min_problems must be >= 0");
-  return true;
+  return detail::option_finite_positive(why, "beta", beta) &&
+         detail::option_at_least(why, "outer_iter", outer_iter, 1) &&
+         detail::option_at_least(why, "inner_iter", inner_iter, 1) &&
+         detail::option_finite_nonnegative(why, "outer_tol", outer_tol) &&
+         detail::option_finite_nonnegative(why, "inner_tol", inner_tol) &&
+         detail::option_at_least(why, "num_threads", num_threads, 0, "0 = OpenMP default") &&
+         detail::option_at_least(why, "parallel_min_problems", parallel_min_problems, 0);
 }
 
 void BatchedGWOptions::validate() const { detail::validate_options("BatchedGWOptions", *this); }

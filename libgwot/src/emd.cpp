@@ -8,18 +8,14 @@
 #include <limits>
 
 #include "network_simplex.hpp"
+#include "option_rules.hpp"
 #include "validate.hpp"
 
 namespace gwot {
 
 bool EmdOptions::is_valid(std::string* why) const {
-  auto fail = [&](const char* msg) {
-    if (why) *why = msg;
-    return false;
-  };
-  if (max_iter < 0) return fail("max_iter must be >= 0 (0 = no limit)");
-  if (!(mass_tol >= 0) || !std::isfinite(mass_tol)) return fail("mass_tol must be finite and >= 0");
-  return true;
+  return detail::option_at_least(why, "max_iter", max_iter, 0, "0 = no limit") &&
+         detail::option_finite_nonnegative(why, "mass_tol", mass_tol);
 }
 
 void EmdOptions::validate() const { detail::validate_options("EmdOptions", *this); }

@@ -167,6 +167,21 @@ SparseMatrix<Scalar> read_matrix_market(const std::string& path) {
       trip.emplace_back(Index(j), Index(i), Scalar(sym == Sym::Skew ? -v : v));
   };
 
+  // The value token of a coordinate or array entry: an integer file holds integers only.
+  auto value_of = [&](std::string_view token) {
+    double v = 0.0;
+    if (field == Field::Integer) {
+      long long iv = 0;
+      if (!parse_int(token, iv))
+        fail_line(fn, path, lineno, "malformed integer value '" + std::string(token) + "'");
+      v = double(iv);
+    } else if (!parse_double(token, v)) {
+      fail_line(fn, path, lineno, "malformed real value '" + std::string(token) + "'");
+    }
+    if (!std::isfinite(v)) fail_line(fn, path, lineno, "non-finite value '" + std::string(token) + "'");
+    return v;
+  };
+
   long long count = 0;
   long long arr_i = 0, arr_j = 0;  // array format: column-major position
   if (!coordinate && sym == Sym::Skew) arr_i = 1;
@@ -191,31 +206,13 @@ SparseMatrix<Scalar> read_matrix_market(const std::string& path) {
         fail_line(fn, path, lineno,
                   "index (" + std::to_string(i) + ", " + std::to_string(j) + ") outside the " +
                       std::to_string(rows) + " x " + std::to_string(cols) + " matrix (indices are 1-based)");
-      if (field != Field::Pattern) {
-        if (field == Field::Integer) {
-          long long iv = 0;
-          if (!parse_int(tk[2], iv))
-            fail_line(fn, path, lineno, "malformed integer value '" + std::string(tk[2]) + "'");
-          v = double(iv);
-        } else if (!parse_double(tk[2], v)) {
-          fail_line(fn, path, lineno, "malformed real value '" + std::string(tk[2]) + "'");
-        }
-        if (!std::isfinite(v)) fail_line(fn, path, lineno, "non-finite value '" + std::string(tk[2]) + "'");
-      }
+      if (field != Field::Pattern) v = value_of(tk[2]);
       if (sym == Sym::Skew && i == j)
         fail_line(fn, path, lineno, "diagonal entry in a skew-symmetric matrix");
       add(i - 1, j - 1, v);
     } else {
       if (tk.size() != 1) fail_line(fn, path, lineno, "malformed array entry (expected one value)");
-      if (field == Field::Integer) {
-        long long iv = 0;
-        if (!parse_int(tk[0], iv))
-          fail_line(fn, path, lineno, "malformed integer value '" + std::string(tk[0]) + "'");
-        v = double(iv);
-      } else if (!parse_double(tk[0], v)) {
-        fail_line(fn, path, lineno, "malformed real value '" + std::string(tk[0]) + "'");
-      }
-      if (!std::isfinite(v)) fail_line(fn, path, lineno, "non-finite value '" + std::string(tk[0]) + "'");
+      v = value_of(tk[0]);
       if (v != 0.0) add(arr_i, arr_j, v);
       // Next position, column-major; symmetric: lower triangle (i >= j), skew: i > j.
       ++arr_i;

@@ -6,10 +6,12 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gwot/assignment.hpp"
 #include "gwot/graph_matching.hpp"
+#include "option_rules.hpp"
 #include "validate.hpp"
 
 namespace gwot {
@@ -31,10 +33,7 @@ std::string_view to_string(MatchingPrecision p) noexcept {
 }
 
 bool GraphMatchingOptions::is_valid(std::string* why) const {
-  auto bad = [why](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
+  auto bad = [why](std::string m) { return detail::invalid_option(why, std::move(m)); };
   if (!(beta > 0) || !std::isfinite(beta))
     return bad("beta must be finite and > 0, got " + std::to_string(beta));
   if (!std::isfinite(beta_start) || beta_start < 0)
@@ -87,6 +86,36 @@ GraphMatchingOptions gwl_reference_options() {
   return o;
 }
 
+namespace {
+/// Each of the n_short nodes of the smaller side, in order, takes the unused node of the larger
+/// side with the largest entry(short, long) / w_long (w_long empty: 1), as S-GWL's greedy
+/// rounding does whichever graph is the smaller one.
+template <class Entry>
+std::vector<Index> greedy_pick(Index n_short, Index n_long, VectorCRef<double> w_long, Entry entry) {
+  std::vector<char> used(std::size_t(n_long), 0);
+  Vector<double> inv = Vector<double>::Ones(n_long);
+  if (w_long.size()) {
+    for (Index l = 0; l < n_long; ++l) inv(l) = w_long(l) > 0 ? 1.0 / w_long(l) : 0.0;
+  }
+  std::vector<Index> pick(std::size_t(n_short), -1);
+  for (Index s = 0; s < n_short; ++s) {
+    Index best = -1;
+    double bv = -std::numeric_limits<double>::infinity();
+    for (Index l = 0; l < n_long; ++l) {
+      if (used[std::size_t(l)]) continue;
+      const double v = entry(s, l) * inv(l);
+      if (v > bv) {
+        bv = v;
+        best = l;
+      }
+    }
+    used[std::size_t(best)] = 1;
+    pick[std::size_t(s)] = best;
+  }
+  return pick;
+}
+}  // namespace
+
 std::vector<Index> round_plan(MatrixCRef<double> plan, MatchingRounding rounding,
                               VectorCRef<double> p, VectorCRef<double> q) {
   constexpr const char* fn = "round_plan";
@@ -104,47 +133,12 @@ std::vector<Index> round_plan(MatrixCRef<double> plan, MatchingRounding rounding
     for (Index i = 0; i < n1; ++i) corr[std::size_t(i)] = r.row_to_col(i);
     return corr;
   }
-  // Greedy (S-GWL node_pair_assignment).
+  // Greedy (S-GWL node_pair_assignment), driven by the smaller side.
   if (n1 >= n2) {
-    std::vector<char> used(std::size_t(n1), 0);
-    Vector<double> inv = Vector<double>::Ones(n1);
-    if (p.size()) {
-      for (Index s = 0; s < n1; ++s) inv(s) = p(s) > 0 ? 1.0 / p(s) : 0.0;
-    }
-    for (Index t = 0; t < n2; ++t) {
-      Index best = -1;
-      double bv = -std::numeric_limits<double>::infinity();
-      for (Index s = 0; s < n1; ++s) {
-        if (used[std::size_t(s)]) continue;
-        const double v = plan(s, t) * inv(s);
-        if (v > bv) {
-          bv = v;
-          best = s;
-        }
-      }
-      used[std::size_t(best)] = 1;
-      corr[std::size_t(best)] = t;
-    }
+    const std::vector<Index> row_of = greedy_pick(n2, n1, p, [&](Index t, Index s) { return plan(s, t); });
+    for (Index t = 0; t < n2; ++t) corr[std::size_t(row_of[std::size_t(t)])] = t;
   } else {
-    std::vector<char> used(std::size_t(n2), 0);
-    Vector<double> inv = Vector<double>::Ones(n2);
-    if (q.size()) {
-      for (Index t = 0; t < n2; ++t) inv(t) = q(t) > 0 ? 1.0 / q(t) : 0.0;
-    }
-    for (Index s = 0; s < n1; ++s) {
-      Index best = -1;
-      double bv = -std::numeric_limits<double>::infinity();
-      for (Index t = 0; t < n2; ++t) {
-        if (used[std::size_t(t)]) continue;
-        const double v = plan(s, t) * inv(t);
-        if (v > bv) {
-          bv = v;
-          best = t;
-        }
-      }
-      used[std::size_t(best)] = 1;
-      corr[std::size_t(s)] = best;
-    }
+    corr = greedy_pick(n1, n2, q, [&](Index s, Index t) { return plan(s, t); });
   }
   return corr;
 }

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "gwot/assignment.hpp"
+#include "option_rules.hpp"
 #include "validate.hpp"
 
 namespace gwot {
@@ -22,43 +23,18 @@ std::string_view to_string(GraphSetValue v) noexcept {
 }
 
 bool GraphSetOptions::is_valid(std::string* why) const {
-  std::string inner;
-  if (!gw.is_valid(&inner)) {
-    if (why) *why = "gw." + inner;
-    return false;
-  }
-  if (matching_gw && !matching_gw->is_valid(&inner)) {
-    if (why) *why = "matching_gw." + inner;
-    return false;
-  }
-  return true;
+  return detail::option_nested(why, "gw", gw) &&
+         (!matching_gw || detail::option_nested(why, "matching_gw", *matching_gw));
 }
 
 void GraphSetOptions::validate() const { detail::validate_options("GraphSetOptions", *this); }
 
 bool DspMetricOptions::is_valid(std::string* why) const {
-  if (subset < 0) {
-    if (why) *why = "subset must be >= 0 (0 = automatic)";
-    return false;
-  }
-  if (repeats < 1) {
-    if (why) *why = "repeats must be >= 1";
-    return false;
-  }
-  std::string inner;
-  if (!set.is_valid(&inner)) {
-    if (why) *why = "set." + inner;
-    return false;
-  }
-  if (compare_gw && !compare_gw->is_valid(&inner)) {
-    if (why) *why = "compare_gw." + inner;
-    return false;
-  }
-  if (!std::isfinite(collapse_threshold) || collapse_threshold < 0) {
-    if (why) *why = "collapse_threshold must be finite and >= 0";
-    return false;
-  }
-  return true;
+  return detail::option_at_least(why, "subset", subset, 0, "0 = automatic") &&
+         detail::option_at_least(why, "repeats", repeats, 1) &&
+         detail::option_nested(why, "set", set) &&
+         (!compare_gw || detail::option_nested(why, "compare_gw", *compare_gw)) &&
+         detail::option_finite_nonnegative(why, "collapse_threshold", collapse_threshold);
 }
 
 void DspMetricOptions::validate() const { detail::validate_options("DspMetricOptions", *this); }

@@ -15,6 +15,23 @@
 
 namespace gwot::detail {
 
+namespace {
+/// Threads only from 2^14 plan entries on: a smaller sparse product costs less than waking them.
+int product_threads(Index nn, Index mm) { return nn * mm >= (1 << 14) ? omp_get_max_threads() : 1; }
+
+/// out = S1 * tmp row by row, out(i, :) = sum_k S1(i, k) tmp(k, :): the last step of every
+/// sparse product, S1 row-major so that each thread writes its own rows.
+template <class S>
+void sparse_left_product(const SparseMatrix<S>& S1, const Matrix<S>& tmp, Matrix<S>& out, int threads) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (Index i = 0; i < out.rows(); ++i) {
+    auto oi = out.row(i);
+    oi.setZero();
+    for (typename SparseMatrix<S>::InnerIterator it(S1, i); it; ++it) oi.noalias() += it.value() * tmp.row(it.col());
+  }
+}
+}  // namespace
+
 // ---------------------------------------------------------------------------------------------
 template <class S>
 void GWPart<S>::product(const Matrix<S>& T, Matrix<S>& out, Matrix<S>& tmp) const {
@@ -39,7 +56,7 @@ void GWPart<S>::product(const Matrix<S>& T, Matrix<S>& out, Matrix<S>& tmp) cons
   }
   tmp.resize(nn, mm);
   // tmp = T * S2T, row by row: tmp(i, :) = sum_l T(i, l) S2T(l, :).
-  const int threads = nn * mm >= (1 << 14) ? omp_get_max_threads() : 1;
+  const int threads = product_threads(nn, mm);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (Index i = 0; i < nn; ++i) {
     auto ti = tmp.row(i);
@@ -50,13 +67,7 @@ void GWPart<S>::product(const Matrix<S>& T, Matrix<S>& out, Matrix<S>& tmp) cons
       for (typename SparseMatrix<S>::InnerIterator it(S2T, l); it; ++it) ti[it.col()] += t * it.value();
     }
   }
-  // out = S1 * tmp: out(i, :) = sum_k S1(i, k) tmp(k, :).
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (Index i = 0; i < nn; ++i) {
-    auto oi = out.row(i);
-    oi.setZero();
-    for (typename SparseMatrix<S>::InnerIterator it(S1, i); it; ++it) oi.noalias() += it.value() * tmp.row(it.col());
-  }
+  sparse_left_product(S1, tmp, out, threads);
 }
 
 template <class S>
@@ -83,13 +94,7 @@ void GWPart<S>::product_flow(const std::vector<FlowEntry<S>>& flow, Matrix<S>& o
   }
   for (const auto& e : flow)
     for (typename SparseMatrix<S>::InnerIterator it(S2T, e.j); it; ++it) tmp(e.i, it.col()) += e.mass * it.value();
-  const int threads = nn * mm >= (1 << 14) ? omp_get_max_threads() : 1;
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (Index i = 0; i < nn; ++i) {
-    auto oi = out.row(i);
-    oi.setZero();
-    for (typename SparseMatrix<S>::InnerIterator it(S1, i); it; ++it) oi.noalias() += it.value() * tmp.row(it.col());
-  }
+  sparse_left_product(S1, tmp, out, product_threads(nn, mm));
 }
 
 template <class S>

@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "option_rules.hpp"
 #include "sinkhorn_internal.hpp"
 #include "sinkhorn_kernels.hpp"
 #include "validate.hpp"
@@ -35,27 +36,21 @@ std::string_view to_string(MarginalNorm n) noexcept {
 }
 
 bool SinkhornOptions::is_valid(std::string* why) const {
-  auto fail = [&](const char* msg) {
-    if (why) *why = msg;
-    return false;
-  };
-  if (max_iter < 1) return fail("max_iter must be >= 1");
-  if (!(tol >= 0) || !std::isfinite(tol)) return fail("tol must be finite and >= 0");
-  if (check_every < 1) return fail("check_every must be >= 1");
-  if (!(mass_tol >= 0) || !std::isfinite(mass_tol)) return fail("mass_tol must be finite and >= 0");
-  if (!(kernel_range_limit >= 0) || !std::isfinite(kernel_range_limit))
-    return fail("kernel_range_limit must be finite and >= 0 (0 = automatic)");
-  if (!(epsilon_scaling_threshold > 0)) return fail("epsilon_scaling_threshold must be > 0");
-  if (!(epsilon_scaling_start >= 0) || !std::isfinite(epsilon_scaling_start))
-    return fail("epsilon_scaling_start must be finite and >= 0 (0 = automatic)");
-  if (!(epsilon_scaling_factor > 0 && epsilon_scaling_factor < 1))
-    return fail("epsilon_scaling_factor must be in (0, 1)");
-  if (epsilon_scaling_stage_iter < 1) return fail("epsilon_scaling_stage_iter must be >= 1");
-  if (!(epsilon_scaling_stage_tol > 0) || !std::isfinite(epsilon_scaling_stage_tol))
-    return fail("epsilon_scaling_stage_tol must be finite and > 0");
-  if (num_threads < 0) return fail("num_threads must be >= 0 (0 = OpenMP default)");
-  if (parallel_min_entries < 0) return fail("parallel_min_entries must be >= 0");
-  return true;
+  // epsilon_scaling_threshold may be +inf: Auto then never picks epsilon scaling.
+  return detail::option_at_least(why, "max_iter", max_iter, 1) &&
+         detail::option_finite_nonnegative(why, "tol", tol) &&
+         detail::option_at_least(why, "check_every", check_every, 1) &&
+         detail::option_finite_nonnegative(why, "mass_tol", mass_tol) &&
+         detail::option_finite_nonnegative(why, "kernel_range_limit", kernel_range_limit, "0 = automatic") &&
+         (epsilon_scaling_threshold > 0 ||
+          detail::invalid_option(why, "epsilon_scaling_threshold must be > 0")) &&
+         detail::option_finite_nonnegative(why, "epsilon_scaling_start", epsilon_scaling_start, "0 = automatic") &&
+         ((epsilon_scaling_factor > 0 && epsilon_scaling_factor < 1) ||
+          detail::invalid_option(why, "epsilon_scaling_factor must be in (0, 1)")) &&
+         detail::option_at_least(why, "epsilon_scaling_stage_iter", epsilon_scaling_stage_iter, 1) &&
+         detail::option_finite_positive(why, "epsilon_scaling_stage_tol", epsilon_scaling_stage_tol) &&
+         detail::option_at_least(why, "num_threads", num_threads, 0, "0 = OpenMP default") &&
+         detail::option_at_least(why, "parallel_min_entries", parallel_min_entries, 0);
 }
 
 void SinkhornOptions::validate() const { detail::validate_options("SinkhornOptions", *this); }
