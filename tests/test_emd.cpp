@@ -21,8 +21,10 @@ using gwot::Index;
 using gwot::Matrix;
 using gwot::Status;
 using gwot::Vector;
+using gwot::testing::contains;
 using gwot::testing::gaussian_points;
 using gwot::testing::max_abs_diff;
+using gwot::testing::message_of;
 using gwot::testing::sq_distances;
 
 namespace {
@@ -88,6 +90,14 @@ double monotone_cost(const Vector<double>& a, const Vector<double>& b, const Mat
   return cost;
 }
 
+// emd of a 1-D problem with a convex cost: optimal, at the monotone coupling's cost (to rel).
+void check_monotone(const Vector<double>& a, const Vector<double>& b, const Matrix<double>& M, double rel) {
+  const auto r = gwot::emd(a, b, M);
+  REQUIRE(r.optimal());
+  CHECK(r.cost == doctest::Approx(monotone_cost(a, b, M)).epsilon(rel));
+  check_certificate(a, b, M, r, 1e-9);
+}
+
 Vector<double> gauss_hist(Index n, double mean, double sd) {
   Vector<double> h(n);
   for (Index i = 0; i < n; ++i) h[i] = std::exp(-0.5 * std::pow((double(i) - mean) / sd, 2));
@@ -150,18 +160,6 @@ double ssp_reference(const std::vector<int>& a, const std::vector<int>& b, const
   return cost;
 }
 
-template <class Fn>
-std::string error_of(Fn&& f) {
-  try {
-    f();
-  } catch (const gwot::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
 }  // namespace
 
 TEST_CASE("emd: self transport gives the scaled identity at zero cost") {
@@ -182,22 +180,14 @@ TEST_CASE("emd: 1-D Gaussian histograms match the monotone coupling") {
     for (Index i = 0; i < n; ++i)
       for (Index j = 0; j < n; ++j) M(i, j) = double((i - j) * (i - j));
     M /= M.maxCoeff();
-    const Vector<double> a = gauss_hist(n, 20, 5), b = gauss_hist(n, 60, 10);
-    const auto r = gwot::emd(a, b, M);
-    REQUIRE(r.optimal());
-    CHECK(r.cost == doctest::Approx(monotone_cost(a, b, M)).epsilon(1e-10));
-    check_certificate(a, b, M, r, 1e-9);
+    check_monotone(gauss_hist(n, 20, 5), gauss_hist(n, 60, 10), M, 1e-10);
   }
   SUBCASE("rectangular, 500 x 600 bins") {
     const Index n = 500, m = 600;
     Matrix<double> M(n, m);
     for (Index i = 0; i < n; ++i)
       for (Index j = 0; j < m; ++j) M(i, j) = std::pow(double(i) / n - double(j) / m, 2);
-    const Vector<double> a = gauss_hist(n, 300, 40), b = gauss_hist(m, 400, 60);
-    const auto r = gwot::emd(a, b, M);
-    REQUIRE(r.optimal());
-    CHECK(r.cost == doctest::Approx(monotone_cost(a, b, M)).epsilon(1e-9));
-    check_certificate(a, b, M, r, 1e-9);
+    check_monotone(gauss_hist(n, 300, 40), gauss_hist(m, 400, 60), M, 1e-9);
   }
 }
 
@@ -309,38 +299,38 @@ TEST_CASE("emd: zero-mass entries of a and b") {
 TEST_CASE("emd: invalid input is rejected with the argument named") {
   const Matrix<double> M = sq_distances(gaussian_points(6, 2, 1), gaussian_points(5, 2, 2));
   const Vector<double> a = Vector<double>::Constant(6, 1.0 / 6), b = Vector<double>::Constant(5, 0.2);
-  CHECK(error_of([&] { gwot::emd(a, b, M); }).empty());
-  const std::string mass = error_of([&] { gwot::emd(a, Vector<double>(b * 1.5), M); });
+  CHECK(message_of([&] { gwot::emd(a, b, M); }) == "no exception");
+  const std::string mass = message_of([&] { gwot::emd(a, Vector<double>(b * 1.5), M); });
   CHECK(contains(mass, "emd: "));
   CHECK(contains(mass, "'a' and 'b' have different total mass"));
   Matrix<double> bad = M;
   bad(3, 2) = std::numeric_limits<double>::quiet_NaN();
-  CHECK(error_of([&] { gwot::emd(a, b, bad); }) == "emd: argument 'M' has a NaN entry at (3, 2)");
+  CHECK(message_of([&] { gwot::emd(a, b, bad); }) == "emd: argument 'M' has a NaN entry at (3, 2)");
   bad(3, 2) = std::numeric_limits<double>::infinity();
-  CHECK(error_of([&] { gwot::emd(a, b, bad); }) == "emd: argument 'M' has an infinite entry at (3, 2)");
+  CHECK(message_of([&] { gwot::emd(a, b, bad); }) == "emd: argument 'M' has an infinite entry at (3, 2)");
   Vector<double> neg = a;
   neg[1] = -0.1;
   neg[0] += 0.2;
-  CHECK(contains(error_of([&] { gwot::emd(neg, b, M); }), "emd: argument 'a' has a negative entry"));
-  CHECK(contains(error_of([&] { gwot::emd(a, Vector<double>::Constant(4, 0.25), M); }),
+  CHECK(contains(message_of([&] { gwot::emd(neg, b, M); }), "emd: argument 'a' has a negative entry"));
+  CHECK(contains(message_of([&] { gwot::emd(a, Vector<double>::Constant(4, 0.25), M); }),
                  "emd: argument 'b' has size 4 but the number of columns of M is 5"));
-  CHECK(contains(error_of([&] { gwot::emd(Vector<double>::Constant(5, 0.2), b, M); }),
+  CHECK(contains(message_of([&] { gwot::emd(Vector<double>::Constant(5, 0.2), b, M); }),
                  "emd: argument 'a' has size 5 but the number of rows of M is 6"));
-  CHECK(contains(error_of([&] { gwot::emd(kUniform, kUniform, Matrix<double>(0, 3)); }),
+  CHECK(contains(message_of([&] { gwot::emd(kUniform, kUniform, Matrix<double>(0, 3)); }),
                  "emd: argument 'M' is empty (0 x 3)"));
-  CHECK(contains(error_of([&] { gwot::emd(Vector<double>::Zero(6), b, M); }), "'a' has zero total mass"));
+  CHECK(contains(message_of([&] { gwot::emd(Vector<double>::Zero(6), b, M); }), "'a' has zero total mass"));
   EmdOptions opt;
   opt.max_iter = -1;
   CHECK(!opt.is_valid());
-  CHECK(contains(error_of([&] { gwot::emd(a, b, M, opt); }), "EmdOptions: max_iter must be >= 0"));
+  CHECK(contains(message_of([&] { gwot::emd(a, b, M, opt); }), "EmdOptions: max_iter must be >= 0"));
   opt = {};
   opt.mass_tol = std::numeric_limits<double>::quiet_NaN();
-  CHECK(contains(error_of([&] { opt.validate(); }), "mass_tol"));
+  CHECK(contains(message_of([&] { opt.validate(); }), "mass_tol"));
   // The solver checks its histograms up front and the shape of each M.
-  CHECK(contains(error_of([&] { gwot::EmdSolver<double> s(a, Vector<double>(b * 2)); }),
+  CHECK(contains(message_of([&] { gwot::EmdSolver<double> s(a, Vector<double>(b * 2)); }),
                  "EmdSolver: arguments 'a' and 'b' have different total mass"));
   gwot::EmdSolver<double> solver(a, b);
-  CHECK(contains(error_of([&] { solver.solve(Matrix<double>(M.transpose())); }),
+  CHECK(contains(message_of([&] { solver.solve(Matrix<double>(M.transpose())); }),
                  "EmdSolver::solve: argument 'a' has size 6 but the number of rows of M is 5"));
 }
 

@@ -18,8 +18,11 @@
 
 #include "gwot/error.hpp"
 #include "gwot/graph.hpp"
+#include "test_util.hpp"
 
 using gwot::Index;
+using gwot::testing::contains;
+using gwot::testing::message_of;
 using Sp = gwot::SparseMatrix<double>;
 namespace fs = std::filesystem;
 
@@ -46,20 +49,6 @@ struct TempDir {
 };
 
 gwot::Matrix<double> dense(const Sp& A) { return gwot::Matrix<double>(A); }
-
-/// The message of the gwot::invalid_argument that f throws (fails the test if none).
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const gwot::invalid_argument& e) {
-    return e.what();
-  }
-  FAIL("no gwot::invalid_argument thrown");
-  return {};
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 bool is_permutation_of_range(std::vector<Index> v) {
   std::sort(v.begin(), v.end());
@@ -115,7 +104,7 @@ TEST_CASE("matrix market: write / read round trip (real, symmetric, pattern, int
   Sp I = 3.0 * G;
   gwot::write_matrix_market(integer, I, io);
   CHECK((dense(gwot::read_matrix_market(integer)) - dense(I)).cwiseAbs().maxCoeff() == 0.0);
-  CHECK(contains(error_of([&] { gwot::write_matrix_market(integer, W, io); }), "non-integer"));
+  CHECK(contains(message_of([&] { gwot::write_matrix_market(integer, W, io); }), "non-integer"));
 
   const gwot::SparseMatrix<float> F = W.cast<float>();
   const std::string fl = (dir.path / "f.mtx").string();
@@ -126,10 +115,10 @@ TEST_CASE("matrix market: write / read round trip (real, symmetric, pattern, int
   // Symmetric output of a non-symmetric matrix is refused.
   Sp U(3, 3);
   U.insert(0, 1) = 1.0;
-  CHECK(contains(error_of([&] { gwot::write_matrix_market((dir.path / "u.mtx").string(), U, so); }),
+  CHECK(contains(message_of([&] { gwot::write_matrix_market((dir.path / "u.mtx").string(), U, so); }),
                  "not symmetric"));
   // An unwritable path names the file.
-  CHECK(contains(error_of([&] { gwot::write_matrix_market((dir.path / "no/such/dir.mtx").string(), W); }),
+  CHECK(contains(message_of([&] { gwot::write_matrix_market((dir.path / "no/such/dir.mtx").string(), W); }),
                  "cannot open for writing"));
 }
 
@@ -206,13 +195,13 @@ TEST_CASE("matrix market: bad files give clear errors naming the file and line")
   const std::string hdr = "%%MatrixMarket matrix coordinate real general\n";
   auto err = [&](const std::string& name, const std::string& content) {
     const auto p = dir.file(name, content);
-    const std::string m = error_of([&] { (void)gwot::read_matrix_market(p); });
+    const std::string m = message_of([&] { (void)gwot::read_matrix_market(p); });
     CHECK(contains(m, "read_matrix_market"));
     CHECK(contains(m, name));
     return m;
   };
   const std::string missing = (dir.path / "missing.mtx").string();
-  const std::string m0 = error_of([&] { (void)gwot::read_matrix_market(missing); });
+  const std::string m0 = message_of([&] { (void)gwot::read_matrix_market(missing); });
   CHECK(contains(m0, "missing.mtx"));
   CHECK(contains(m0, "cannot open"));
 
@@ -254,9 +243,9 @@ TEST_CASE("read_index_file") {
   TempDir dir;
   const auto p = dir.file("t.truth", "2\n0\n\n1\n");
   CHECK(gwot::read_index_file(p) == std::vector<Index>{2, 0, 1});
-  CHECK(contains(error_of([&] { (void)gwot::read_index_file(dir.file("b.truth", "1\nx\n")); }), "line 2"));
-  CHECK(contains(error_of([&] { (void)gwot::read_index_file(dir.file("n.truth", "-1\n")); }), "negative"));
-  CHECK(contains(error_of([&] { (void)gwot::read_index_file((dir.path / "none").string()); }), "cannot open"));
+  CHECK(contains(message_of([&] { (void)gwot::read_index_file(dir.file("b.truth", "1\nx\n")); }), "line 2"));
+  CHECK(contains(message_of([&] { (void)gwot::read_index_file(dir.file("n.truth", "-1\n")); }), "negative"));
+  CHECK(contains(message_of([&] { (void)gwot::read_index_file((dir.path / "none").string()); }), "cannot open"));
 }
 
 // --- structure helpers ----------------------------------------------------------------------
@@ -294,8 +283,8 @@ TEST_CASE("symmetrize, count_edges, degrees, node_weights") {
   // A graph without edges: uniform even with offset 0.
   CHECK(gwot::node_weights(Sp(3, 3), gwot::NodeWeighting::Degree, 1.0, 0.0).isApproxToConstant(1.0 / 3));
 
-  CHECK(contains(error_of([] { (void)gwot::symmetrize(Sp(2, 3)); }), "not square"));
-  CHECK(contains(error_of([&] { (void)gwot::node_weights(A, gwot::NodeWeighting::Degree, 1.0, -1.0); }),
+  CHECK(contains(message_of([] { (void)gwot::symmetrize(Sp(2, 3)); }), "not square"));
+  CHECK(contains(message_of([&] { (void)gwot::node_weights(A, gwot::NodeWeighting::Degree, 1.0, -1.0); }),
                  "degree_offset"));
 }
 
@@ -317,8 +306,8 @@ TEST_CASE("barabasi_albert_graph: edge count, degrees, symmetry, determinism") {
   // Deterministic: same seed same graph, another seed another graph.
   CHECK((dense(gwot::barabasi_albert_graph(n, m, 42)) - D).cwiseAbs().maxCoeff() == 0.0);
   CHECK((dense(gwot::barabasi_albert_graph(n, m, 43)) - D).cwiseAbs().maxCoeff() == 1.0);
-  CHECK(contains(error_of([] { (void)gwot::barabasi_albert_graph(3, 3, 1); }), "'n'"));
-  CHECK(contains(error_of([] { (void)gwot::barabasi_albert_graph(3, 0, 1); }), "'m'"));
+  CHECK(contains(message_of([] { (void)gwot::barabasi_albert_graph(3, 3, 1); }), "'n'"));
+  CHECK(contains(message_of([] { (void)gwot::barabasi_albert_graph(3, 0, 1); }), "'m'"));
 }
 
 TEST_CASE("stochastic_block_model: densities, extremes, determinism") {
@@ -343,8 +332,8 @@ TEST_CASE("stochastic_block_model: densities, extremes, determinism") {
   CHECK(gwot::degrees(C)(9) == 2);
   CHECK(gwot::stochastic_block_model(50, 5, 0.0, 0.0, 1).nonZeros() == 0);
   CHECK(gwot::count_edges(gwot::stochastic_block_model(12, 1, 1.0, 0.0, 1)) == 66);
-  CHECK(contains(error_of([] { (void)gwot::stochastic_block_model(10, 11, 0.5, 0.1, 1); }), "blocks"));
-  CHECK(contains(error_of([] { (void)gwot::stochastic_block_model(10, 2, 1.5, 0.1, 1); }), "p_in"));
+  CHECK(contains(message_of([] { (void)gwot::stochastic_block_model(10, 11, 0.5, 0.1, 1); }), "blocks"));
+  CHECK(contains(message_of([] { (void)gwot::stochastic_block_model(10, 2, 1.5, 0.1, 1); }), "p_in"));
 }
 
 TEST_CASE("add_noise_edges, random_permutation, permute_graph") {
@@ -358,8 +347,8 @@ TEST_CASE("add_noise_edges, random_permutation, permute_graph") {
   CHECK(((DG.array() != 0) <= (DN.array() == DG.array())).all());  // old edges kept as they were
   CHECK((dense(gwot::add_noise_edges(G, 0.1, 11)) - DN).cwiseAbs().maxCoeff() == 0.0);
   CHECK(gwot::count_edges(gwot::add_noise_edges(G, 0.0, 11)) == E);
-  CHECK(contains(error_of([&] { (void)gwot::add_noise_edges(G, 1000.0, 1); }), "free"));
-  CHECK(contains(error_of([&] { (void)gwot::add_noise_edges(G, -0.1, 1); }), "fraction"));
+  CHECK(contains(message_of([&] { (void)gwot::add_noise_edges(G, 1000.0, 1); }), "free"));
+  CHECK(contains(message_of([&] { (void)gwot::add_noise_edges(G, -0.1, 1); }), "fraction"));
 
   const auto perm = gwot::random_permutation(200, 9);
   CHECK(is_permutation_of_range(perm));
@@ -372,8 +361,8 @@ TEST_CASE("add_noise_edges, random_permutation, permute_graph") {
   CHECK(gwot::degrees(P)(perm[0]) == gwot::degrees(G)(0));
   std::vector<Index> bad = perm;
   bad[0] = bad[1];
-  CHECK(contains(error_of([&] { (void)gwot::permute_graph(G, bad); }), "not a permutation"));
-  CHECK(contains(error_of([&] { (void)gwot::permute_graph(G, std::vector<Index>{0, 1}); }), "perm"));
+  CHECK(contains(message_of([&] { (void)gwot::permute_graph(G, bad); }), "not a permutation"));
+  CHECK(contains(message_of([&] { (void)gwot::permute_graph(G, std::vector<Index>{0, 1}); }), "perm"));
 }
 
 // --- rounding and node correctness ---------------------------------------------------------
@@ -401,8 +390,8 @@ TEST_CASE("round_plan: greedy (S-GWL) versus optimal assignment") {
 TEST_CASE("node_correctness") {
   CHECK(gwot::node_correctness({0, 1, 2, 3}, {0, 1, 3, 2}) == 0.5);
   CHECK(gwot::node_correctness({2, 0, 1}, {2, 0, 1}) == 1.0);
-  CHECK(contains(error_of([] { (void)gwot::node_correctness({0}, {0, 1}); }), "correspondence"));
-  CHECK(contains(error_of([] { (void)gwot::node_correctness({}, {}); }), "truth"));
+  CHECK(contains(message_of([] { (void)gwot::node_correctness({0}, {0, 1}); }), "correspondence"));
+  CHECK(contains(message_of([] { (void)gwot::node_correctness({}, {}); }), "truth"));
 }
 
 // --- graph matching -------------------------------------------------------------------------
@@ -452,11 +441,11 @@ TEST_CASE("GraphMatchingOptions: defaults valid, invalid options named") {
   const Sp G = gwot::barabasi_albert_graph(20, 2, 1);
   gwot::GraphMatchingOptions o;
   o.prior_cost = gwot::Matrix<double>::Zero(20, 19);
-  CHECK(contains(error_of([&] { (void)gwot::match_graphs(G, G, o); }), "prior_cost"));
-  CHECK(contains(error_of([&] { (void)gwot::match_graphs(Sp(3, 4), G); }), "G1"));
+  CHECK(contains(message_of([&] { (void)gwot::match_graphs(G, G, o); }), "prior_cost"));
+  CHECK(contains(message_of([&] { (void)gwot::match_graphs(Sp(3, 4), G); }), "G1"));
   Sp bad = G;
   bad.coeffRef(0, 1) = std::nan("");
-  CHECK(contains(error_of([&] { (void)gwot::match_graphs(G, bad); }), "G2"));
+  CHECK(contains(message_of([&] { (void)gwot::match_graphs(G, bad); }), "G2"));
 }
 
 namespace {
@@ -642,7 +631,7 @@ TEST_CASE("refine_correspondence and edge_overlap") {
   CHECK(gwot::refine_correspondence(G, H, truth, 5) == 0);
   CHECK(truth == perm);
   std::vector<Index> bad(std::size_t(n), 0);
-  CHECK(contains(error_of([&] { (void)gwot::refine_correspondence(G, H, bad, 1); }), "not a permutation"));
+  CHECK(contains(message_of([&] { (void)gwot::refine_correspondence(G, H, bad, 1); }), "not a permutation"));
 }
 
 // Its own CTest entry (gwot_ppi_data): missing data is reported as skipped there, and is a

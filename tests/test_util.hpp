@@ -47,4 +47,6 @@ std::string message_of(F&& f) {
   return std::string("no exception");
 }
 
+inline bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
 }  // namespace gwot::testing
