@@ -7,10 +7,8 @@ namespace gwot_py {
 namespace {
 
 py::dict assignment_to_dict(gwot::AssignmentResult&& r) {
-  py::dict d;
-  d["status"] = status_name(r.status);
+  py::dict d = result_dict(r);
   d["cost"] = r.cost;
-  d["message"] = r.message;
   // scipy's (row_ind, col_ind): matched pairs, rows increasing.
   const auto pairs = r.pairs();
   gwot::Indices rows(static_cast<gwot::Index>(pairs.size()));
@@ -36,12 +34,7 @@ void bind_assignment_t(py::module_& m) {
         gwot::AssignmentOptions opt;
         opt.maximize = maximize;
         opt.algorithm = algorithm;
-        gwot::AssignmentResult r;
-        {
-          py::gil_scoped_release nogil;
-          r = gwot::linear_sum_assignment(cost, opt);
-        }
-        return assignment_to_dict(std::move(r));
+        return assignment_to_dict(without_gil([&] { return gwot::linear_sum_assignment(cost, opt); }));
       },
       py::arg("cost").noconvert(), py::arg("maximize"), py::arg("algorithm"),
       "gwot::linear_sum_assignment; returns a dict (status, row_ind, col_ind, cost, u, v, ...)");

@@ -66,14 +66,11 @@ void bind_batched_t(py::module_& m) {
       [](const Arr<S>& src, const Arr<S>& tgt, py::object pairs, const py::dict& opts) {
         const auto s = batch_of(src, "sources"), t = batch_of(tgt, "targets");
         const auto o = batched_options(opts);
-        gwot::BatchedGWResult<S> r;
         const bool all = pairs.is_none();
         std::vector<std::pair<gwot::Index, gwot::Index>> pv;
         if (!all) pv = pairs.cast<std::vector<std::pair<gwot::Index, gwot::Index>>>();
-        {
-          py::gil_scoped_release nogil;
-          r = all ? gwot::batched_gw_all_pairs(s, t, o) : gwot::batched_gw(s, t, pv, o);
-        }
+        gwot::BatchedGWResult<S> r =
+            without_gil([&] { return all ? gwot::batched_gw_all_pairs(s, t, o) : gwot::batched_gw(s, t, pv, o); });
         py::dict d;
         gwot::Vector<S> values = std::move(r.values);
         d["values"] = all ? py::object(to_numpy(gwot::Matrix<S>(Eigen::Map<const gwot::Matrix<S>>(values.data(), s.count, t.count))))
@@ -102,11 +99,7 @@ void bind_batched_t(py::module_& m) {
         const auto c = batch_of(cur, "current");
         std::vector<gwot::GraphBatch<S>> ob;
         for (const auto& a : others) ob.push_back(batch_of(a, "others[k]"));
-        gwot::GraphSetResult<S> r;
-        {
-          py::gil_scoped_release nogil;
-          r = gwot::graph_set_discrepancy(c, ob, o);
-        }
+        gwot::GraphSetResult<S> r = without_gil([&] { return gwot::graph_set_discrepancy(c, ob, o); });
         py::dict d;
         py::list costs, matching;
         for (auto& x : r.costs) costs.append(to_numpy(std::move(x)));
@@ -139,11 +132,7 @@ void bind_batched_t(py::module_& m) {
         o.collapse_threshold = collapse_threshold;
         std::vector<gwot::GraphBatch<S>> sb;
         for (const auto& a : sets) sb.push_back(batch_of(a, "sets[k]"));
-        gwot::DspMetricResult r;
-        {
-          py::gil_scoped_release nogil;
-          r = gwot::dsp_metric(sb, o);
-        }
+        gwot::DspMetricResult r = without_gil([&] { return gwot::dsp_metric(sb, o); });
         py::dict d;
         d["per_set_mean"] = to_numpy(std::move(r.per_set_mean));
         d["per_set_std"] = to_numpy(std::move(r.per_set_std));

@@ -51,7 +51,24 @@ py::object to_numpy(E&& e) {
   return py::cast(std::forward<E>(e), py::return_value_policy::move);
 }
 
+/// solve() run with the GIL released, so other Python threads go on while a solver runs; its
+/// result is a C++ object, converted by the caller once the GIL is held again.
+template <class F>
+auto without_gil(F&& solve) {
+  py::gil_scoped_release nogil;
+  return solve();
+}
+
 inline py::str status_name(gwot::Status s) { return py::str(std::string(gwot::to_string(s))); }
+
+/// The start of every result dict: what each solver's result has, its status (by name) and message.
+template <class Result>
+py::dict result_dict(const Result& r) {
+  py::dict d;
+  d["status"] = status_name(r.status);
+  d["message"] = r.message;
+  return d;
+}
 
 void bind_sinkhorn(py::module_& m);
 void bind_assignment(py::module_& m);

@@ -10,11 +10,9 @@ namespace {
 
 template <class S>
 py::dict emd_to_dict(gwot::EmdResult<S>&& r) {
-  py::dict d;
-  d["status"] = status_name(r.status);
+  py::dict d = result_dict(r);
   d["niter"] = r.iterations;
   d["cost"] = r.cost;
-  d["message"] = r.message;
   d["plan"] = to_numpy(std::move(r.plan));
   d["u"] = to_numpy(std::move(r.u));
   d["v"] = to_numpy(std::move(r.v));
@@ -45,12 +43,7 @@ void bind_emd_t(py::module_& m) {
       [](VecRef<S> a, VecRef<S> b, DenseRef<S> M, gwot::Index max_iter, bool center_dual,
          double mass_tol) {
         const gwot::EmdOptions opt = emd_options(max_iter, center_dual, mass_tol);
-        gwot::EmdResult<S> r;
-        {
-          py::gil_scoped_release nogil;
-          r = gwot::emd(a, b, M, opt);
-        }
-        return emd_to_dict(std::move(r));
+        return emd_to_dict(without_gil([&] { return gwot::emd(a, b, M, opt); }));
       },
       py::arg("a").noconvert(), py::arg("b").noconvert(), py::arg("M").noconvert(),
       py::arg("max_iter"), py::arg("center_dual"), py::arg("mass_tol"),
@@ -67,19 +60,17 @@ void bind_emd_t(py::module_& m) {
       .def(
           "solve",
           [](Solver& s, DenseRef<S> M) {
-            gwot::EmdResult<S> r;
-            {
-              py::gil_scoped_release nogil;
+            return emd_to_dict(without_gil([&] {
               std::lock_guard<std::mutex> lock(s.mutex);
-              r = s.solver.solve(M);
-            }
-            return emd_to_dict(std::move(r));
+              return s.solver.solve(M);
+            }));
           },
           py::arg("M").noconvert())
       .def("reset", [](Solver& s) {
-        py::gil_scoped_release nogil;
-        std::lock_guard<std::mutex> lock(s.mutex);
-        s.solver.reset();
+        without_gil([&] {
+          std::lock_guard<std::mutex> lock(s.mutex);
+          s.solver.reset();
+        });
       });
 }
 

@@ -13,8 +13,7 @@ using Sparse = gwot::SparseMatrix<S>;
 
 template <class S>
 py::dict gromov_to_dict(gwot::GromovResult<S>&& r) {
-  py::dict d;
-  d["status"] = status_name(r.status);
+  py::dict d = result_dict(r);
   d["niter"] = r.iterations;
   d["value"] = r.value;
   d["gw_part"] = r.gw_part;
@@ -22,7 +21,6 @@ py::dict gromov_to_dict(gwot::GromovResult<S>&& r) {
   d["history"] = py::cast(r.history);
   d["err"] = r.final_error;
   d["inner_iterations"] = r.inner_iterations;
-  d["message"] = r.message;
   d["plan"] = to_numpy(std::move(r.plan));
   d["u"] = to_numpy(std::move(r.u));
   d["v"] = to_numpy(std::move(r.v));
@@ -33,38 +31,53 @@ py::dict gromov_to_dict(gwot::GromovResult<S>&& r) {
 // released), releases the GIL, runs, and converts the result with the GIL held again.
 template <class S, class F>
 py::dict run_released(F&& solve) {
-  gwot::GromovResult<S> r;
-  {
-    py::gil_scoped_release nogil;
-    r = solve();
-  }
-  return gromov_to_dict(std::move(r));
+  return gromov_to_dict(without_gil(std::forward<F>(solve)));
+}
+
+// The solvers that take C1, C2 either dense (NumPy, used in place) or sparse (scipy CSR, copied
+// by the caster) are bound once per structure type C: names with `tail` ("" or "_sparse"),
+// c1 / c2 the C1, C2 arguments (noconvert() only for dense ones).
+template <class S, class C>
+void bind_structure_solvers(py::module_& m, const char* tail, const py::arg& c1, const py::arg& c2) {
+  using GO = gwot::GromovOptions;
+  using EO = gwot::EntropicGromovOptions;
+  const auto def_name = [&](const char* base) { return name<S>((std::string(base) + tail).c_str()); };
+  m.def(
+      def_name("gromov_wasserstein").c_str(),
+      [](C C1, C C2, VecRef<S> p, VecRef<S> q, const GO& options, DenseRef<S> G0) {
+        const GO opt = options;
+        return run_released<S>([&] { return gwot::gromov_wasserstein(C1, C2, p, q, opt, G0); });
+      },
+      c1, c2, py::arg("p").noconvert(), py::arg("q").noconvert(), py::arg("options"), py::arg("G0").noconvert());
+  m.def(
+      def_name("entropic_gromov_wasserstein").c_str(),
+      [](C C1, C C2, VecRef<S> p, VecRef<S> q, double epsilon, const EO& options, DenseRef<S> G0) {
+        const EO opt = options;
+        return run_released<S>(
+            [&] { return gwot::entropic_gromov_wasserstein(C1, C2, p, q, epsilon, opt, G0); });
+      },
+      c1, c2, py::arg("p").noconvert(), py::arg("q").noconvert(), py::arg("epsilon"), py::arg("options"),
+      py::arg("G0").noconvert());
+  m.def(
+      def_name("entropic_fused_gromov_wasserstein").c_str(),
+      [](DenseRef<S> M, C C1, C C2, VecRef<S> p, VecRef<S> q, double epsilon, double alpha, const EO& options,
+         DenseRef<S> G0) {
+        const EO opt = options;
+        return run_released<S>([&] {
+          return gwot::entropic_fused_gromov_wasserstein(M, C1, C2, p, q, epsilon, alpha, opt, G0);
+        });
+      },
+      py::arg("M").noconvert(), c1, c2, py::arg("p").noconvert(), py::arg("q").noconvert(), py::arg("epsilon"),
+      py::arg("alpha"), py::arg("options"), py::arg("G0").noconvert());
 }
 
 template <class S>
 void bind_gromov_t(py::module_& m) {
-  using GO = gwot::GromovOptions;
-  using EO = gwot::EntropicGromovOptions;
+  bind_structure_solvers<S, DenseRef<S>>(m, "", py::arg("C1").noconvert(), py::arg("C2").noconvert());
+  bind_structure_solvers<S, const Sparse<S>&>(m, "_sparse", py::arg("C1"), py::arg("C2"));
 
-  // --- exact (conditional gradient) ---
-  m.def(
-      name<S>("gromov_wasserstein").c_str(),
-      [](DenseRef<S> C1, DenseRef<S> C2, VecRef<S> p, VecRef<S> q, const GO& options,
-         DenseRef<S> G0) {
-        const GO opt = options;
-        return run_released<S>([&] { return gwot::gromov_wasserstein(C1, C2, p, q, opt, G0); });
-      },
-      py::arg("C1").noconvert(), py::arg("C2").noconvert(), py::arg("p").noconvert(),
-      py::arg("q").noconvert(), py::arg("options"), py::arg("G0").noconvert());
-  m.def(
-      name<S>("gromov_wasserstein_sparse").c_str(),
-      [](const Sparse<S>& C1, const Sparse<S>& C2, VecRef<S> p, VecRef<S> q, const GO& options,
-         DenseRef<S> G0) {
-        const GO opt = options;
-        return run_released<S>([&] { return gwot::gromov_wasserstein(C1, C2, p, q, opt, G0); });
-      },
-      py::arg("C1"), py::arg("C2"), py::arg("p").noconvert(), py::arg("q").noconvert(),
-      py::arg("options"), py::arg("G0").noconvert());
+  // Fused CG GW: dense structure matrices only.
+  using GO = gwot::GromovOptions;
   m.def(
       name<S>("fused_gromov_wasserstein").c_str(),
       [](DenseRef<S> M, DenseRef<S> C1, DenseRef<S> C2, VecRef<S> p, VecRef<S> q, double alpha,
@@ -77,63 +90,12 @@ void bind_gromov_t(py::module_& m) {
       py::arg("p").noconvert(), py::arg("q").noconvert(), py::arg("alpha"), py::arg("options"),
       py::arg("G0").noconvert());
 
-  // --- entropic / proximal ---
-  m.def(
-      name<S>("entropic_gromov_wasserstein").c_str(),
-      [](DenseRef<S> C1, DenseRef<S> C2, VecRef<S> p, VecRef<S> q, double epsilon,
-         const EO& options, DenseRef<S> G0) {
-        const EO opt = options;
-        return run_released<S>(
-            [&] { return gwot::entropic_gromov_wasserstein(C1, C2, p, q, epsilon, opt, G0); });
-      },
-      py::arg("C1").noconvert(), py::arg("C2").noconvert(), py::arg("p").noconvert(),
-      py::arg("q").noconvert(), py::arg("epsilon"), py::arg("options"), py::arg("G0").noconvert());
-  m.def(
-      name<S>("entropic_gromov_wasserstein_sparse").c_str(),
-      [](const Sparse<S>& C1, const Sparse<S>& C2, VecRef<S> p, VecRef<S> q, double epsilon,
-         const EO& options, DenseRef<S> G0) {
-        const EO opt = options;
-        return run_released<S>(
-            [&] { return gwot::entropic_gromov_wasserstein(C1, C2, p, q, epsilon, opt, G0); });
-      },
-      py::arg("C1"), py::arg("C2"), py::arg("p").noconvert(), py::arg("q").noconvert(),
-      py::arg("epsilon"), py::arg("options"), py::arg("G0").noconvert());
-  m.def(
-      name<S>("entropic_fused_gromov_wasserstein").c_str(),
-      [](DenseRef<S> M, DenseRef<S> C1, DenseRef<S> C2, VecRef<S> p, VecRef<S> q, double epsilon,
-         double alpha, const EO& options, DenseRef<S> G0) {
-        const EO opt = options;
-        return run_released<S>([&] {
-          return gwot::entropic_fused_gromov_wasserstein(M, C1, C2, p, q, epsilon, alpha, opt, G0);
-        });
-      },
-      py::arg("M").noconvert(), py::arg("C1").noconvert(), py::arg("C2").noconvert(),
-      py::arg("p").noconvert(), py::arg("q").noconvert(), py::arg("epsilon"), py::arg("alpha"),
-      py::arg("options"), py::arg("G0").noconvert());
-  m.def(
-      name<S>("entropic_fused_gromov_wasserstein_sparse").c_str(),
-      [](DenseRef<S> M, const Sparse<S>& C1, const Sparse<S>& C2, VecRef<S> p, VecRef<S> q,
-         double epsilon, double alpha, const EO& options, DenseRef<S> G0) {
-        const EO opt = options;
-        return run_released<S>([&] {
-          return gwot::entropic_fused_gromov_wasserstein(M, C1, C2, p, q, epsilon, alpha, opt, G0);
-        });
-      },
-      py::arg("M").noconvert(), py::arg("C1"), py::arg("C2"), py::arg("p").noconvert(),
-      py::arg("q").noconvert(), py::arg("epsilon"), py::arg("alpha"), py::arg("options"),
-      py::arg("G0").noconvert());
-
   // --- helpers and gradients ---
   m.def(
       name<S>("gw_tensor_product").c_str(),
       [](DenseRef<S> C1, DenseRef<S> C2, VecRef<S> p, VecRef<S> q, DenseRef<S> T,
          gwot::GWLoss loss) {
-        gwot::Matrix<S> out;
-        {
-          py::gil_scoped_release nogil;
-          out = gwot::gw_tensor_product(C1, C2, p, q, T, loss);
-        }
-        return to_numpy(std::move(out));
+        return to_numpy(without_gil([&] { return gwot::gw_tensor_product(C1, C2, p, q, T, loss); }));
       },
       py::arg("C1").noconvert(), py::arg("C2").noconvert(), py::arg("p").noconvert(),
       py::arg("q").noconvert(), py::arg("T").noconvert(), py::arg("loss"));
@@ -141,8 +103,7 @@ void bind_gromov_t(py::module_& m) {
       name<S>("gw_loss").c_str(),
       [](DenseRef<S> C1, DenseRef<S> C2, VecRef<S> p, VecRef<S> q, DenseRef<S> T,
          gwot::GWLoss loss) {
-        py::gil_scoped_release nogil;
-        return gwot::gw_loss(C1, C2, p, q, T, loss);
+        return without_gil([&] { return gwot::gw_loss(C1, C2, p, q, T, loss); });
       },
       py::arg("C1").noconvert(), py::arg("C2").noconvert(), py::arg("p").noconvert(),
       py::arg("q").noconvert(), py::arg("T").noconvert(), py::arg("loss"));
@@ -154,11 +115,7 @@ void bind_gromov_t(py::module_& m) {
         r.plan = T;
         r.u = u;
         r.v = v;
-        gwot::GromovGradients<S> g;
-        {
-          py::gil_scoped_release nogil;
-          g = gwot::gromov_gradients(C1, C2, p, q, r, loss);
-        }
+        gwot::GromovGradients<S> g = without_gil([&] { return gwot::gromov_gradients(C1, C2, p, q, r, loss); });
         py::dict d;
         d["C1"] = to_numpy(std::move(g.dC1));
         d["C2"] = to_numpy(std::move(g.dC2));

@@ -8,14 +8,12 @@ namespace {
 
 template <class S>
 py::dict sinkhorn_to_dict(gwot::SinkhornResult<S>&& r) {
-  py::dict d;
-  d["status"] = status_name(r.status);
+  py::dict d = result_dict(r);
   d["method"] = py::str(std::string(gwot::to_string(r.method)));
   d["niter"] = r.iterations;
   d["err"] = r.marginal_error;
   d["cost"] = r.transport_cost;
   d["objective"] = r.objective;
-  d["message"] = r.message;
   d["plan"] = to_numpy(std::move(r.plan));
   d["log_u"] = to_numpy(std::move(r.log_u));
   d["log_v"] = to_numpy(std::move(r.log_v));
@@ -38,13 +36,8 @@ void bind_sinkhorn_t(py::module_& m) {
         opt.check_every = check_every;
         opt.mass_tol = mass_tol;
         opt.compute_plan = compute_plan;
-        gwot::SinkhornWarmStart<S> warm{warm_log_u, warm_log_v};
-        gwot::SinkhornResult<S> r;
-        {
-          py::gil_scoped_release nogil;
-          r = gwot::sinkhorn(a, b, M, static_cast<S>(reg), opt, warm);
-        }
-        return sinkhorn_to_dict(std::move(r));
+        const gwot::SinkhornWarmStart<S> warm{warm_log_u, warm_log_v};
+        return sinkhorn_to_dict(without_gil([&] { return gwot::sinkhorn(a, b, M, static_cast<S>(reg), opt, warm); }));
       },
       py::arg("a").noconvert(), py::arg("b").noconvert(), py::arg("M").noconvert(),
       py::arg("reg"), py::arg("method"), py::arg("max_iter"), py::arg("tol"),

@@ -77,6 +77,16 @@ def _log(r, fused):
     return lg
 
 
+def _value(r, dt, lg, log):
+    """What the ...2 variants return: the value in the solver's dtype, with log=True also the
+    log, which then holds the plan as log['T'] (POT's convention)."""
+    value = dt.type(r["value"])
+    if log:
+        lg["T"] = r["plan"]
+        return value, lg
+    return value
+
+
 # --- conditional gradient --------------------------------------------------------------------
 
 def _cg(func, M, C1, C2, p, q, loss_fun, symmetric, alpha, armijo, G0, max_iter, tol_rel,
@@ -137,11 +147,7 @@ def gromov_wasserstein2(C1, C2, p=None, q=None, loss_fun="square_loss", symmetri
     log=True returns (value, log) and log['T'] holds the plan."""
     r, dt, lg = _cg("gromov_wasserstein2", None, C1, C2, p, q, loss_fun, symmetric, None,
                     armijo, G0, max_iter, tol_rel, tol_abs, kwargs)
-    value = dt.type(r["value"])
-    if log:
-        lg["T"] = r["plan"]
-        return value, lg
-    return value
+    return _value(r, dt, lg, log)
 
 
 def fused_gromov_wasserstein(M, C1, C2, p=None, q=None, loss_fun="square_loss", symmetric=None,
@@ -161,11 +167,7 @@ def fused_gromov_wasserstein2(M, C1, C2, p=None, q=None, loss_fun="square_loss",
     """Fused GW value, as ot.gromov.fused_gromov_wasserstein2 (log['T'] holds the plan)."""
     r, dt, lg = _cg("fused_gromov_wasserstein2", M, C1, C2, p, q, loss_fun, symmetric, alpha,
                     armijo, G0, max_iter, tol_rel, tol_abs, kwargs)
-    value = dt.type(r["value"])
-    if log:
-        lg["T"] = r["plan"]
-        return value, lg
-    return value
+    return _value(r, dt, lg, log)
 
 
 # --- entropic / proximal ---------------------------------------------------------------------
@@ -234,11 +236,7 @@ def entropic_gromov_wasserstein2(C1, C2, p=None, q=None, loss_fun="square_loss",
     ot.gromov.entropic_gromov_wasserstein2 (log['T'] holds the plan)."""
     r, dt, lg = _entropic("entropic_gromov_wasserstein2", None, C1, C2, p, q, loss_fun, epsilon,
                           symmetric, None, G0, max_iter, tol, solver, warmstart, verbose, kwargs)
-    value = dt.type(r["value"])
-    if log:
-        lg["T"] = r["plan"]
-        return value, lg
-    return value
+    return _value(r, dt, lg, log)
 
 
 def entropic_fused_gromov_wasserstein(M, C1, C2, p=None, q=None, loss_fun="square_loss",
@@ -261,11 +259,7 @@ def entropic_fused_gromov_wasserstein2(M, C1, C2, p=None, q=None, loss_fun="squa
     r, dt, lg = _entropic("entropic_fused_gromov_wasserstein2", M, C1, C2, p, q, loss_fun,
                           epsilon, symmetric, alpha, G0, max_iter, tol, solver, warmstart,
                           verbose, kwargs)
-    value = dt.type(r["value"])
-    if log:
-        lg["T"] = r["plan"]
-        return value, lg
-    return value
+    return _value(r, dt, lg, log)
 
 
 # --- helpers ---------------------------------------------------------------------------------
