@@ -1,22 +1,10 @@
 find_package(benchmark REQUIRED)
 
-add_executable(bench_sinkhorn bench_sinkhorn.cpp)
-target_link_libraries(bench_sinkhorn PRIVATE gwot::gwot benchmark::benchmark_main gwot_build_flags)
-
-add_executable(bench_assignment bench_assignment.cpp)
-target_link_libraries(bench_assignment PRIVATE gwot::gwot benchmark::benchmark_main gwot_build_flags)
-
-add_executable(bench_emd bench_emd.cpp)
-target_link_libraries(bench_emd PRIVATE gwot::gwot benchmark::benchmark_main gwot_build_flags)
-
-add_executable(bench_gromov bench_gromov.cpp)
-target_link_libraries(bench_gromov PRIVATE gwot::gwot benchmark::benchmark_main gwot_build_flags)
-
-add_executable(bench_graph_matching bench_graph_matching.cpp)
-target_link_libraries(bench_graph_matching PRIVATE gwot::gwot benchmark::benchmark_main gwot_build_flags)
-
-add_executable(bench_batched bench_batched.cpp)
-target_link_libraries(bench_batched PRIVATE gwot::gwot benchmark::benchmark_main gwot_build_flags)
+# The library's benchmarks, bench_<name>.cpp each, on Google Benchmark's main.
+foreach(name sinkhorn assignment emd gromov graph_matching batched)
+  add_executable(bench_${name} bench_${name}.cpp)
+  target_link_libraries(bench_${name} PRIVATE gwot::gwot benchmark::benchmark_main gwot_build_flags)
+endforeach()
 
 add_subdirectory(peers)
 

@@ -95,7 +95,10 @@ std::vector<Matrix<double>> perturbed_sequence(const Problem& p, int steps, unsi
 
 constexpr int kSteps = 10;
 
-void BM_EmdSequenceCold(benchmark::State& state) {
+// One timed pass solves the kSteps costs of the sequence with make_solve(p, opt)'s solver, made
+// inside the timed loop: a fresh emd per cost (cold) or one EmdSolver kept across them (warm).
+template <class MakeSolve>
+void time_sequence(benchmark::State& state, MakeSolve make_solve) {
   const Index n = state.range(0);
   const Problem p = make_problem(n, true, unsigned(n) + 1);
   const auto seq = perturbed_sequence(p, kSteps, 7);
@@ -104,9 +107,10 @@ void BM_EmdSequenceCold(benchmark::State& state) {
   opt.dense_plan = false;
   Index pivots = 0;
   for (auto _ : state) {
+    auto solve = make_solve(p, opt);
     pivots = 0;
     for (const auto& M : seq) {
-      auto r = gwot::emd(p.a, p.b, M, opt);
+      auto r = solve(M);
       pivots += r.iterations;
       benchmark::DoNotOptimize(r.cost);
     }
@@ -114,24 +118,18 @@ void BM_EmdSequenceCold(benchmark::State& state) {
   state.counters["pivots"] = double(pivots);
 }
 
+void BM_EmdSequenceCold(benchmark::State& state) {
+  time_sequence(state, [](const Problem& p, const gwot::EmdOptions& opt) {
+    return [&a = p.a, &b = p.b, opt](const Matrix<double>& M) { return gwot::emd(a, b, M, opt); };
+  });
+}
+
 void BM_EmdSequenceWarm(benchmark::State& state) {
-  const Index n = state.range(0);
-  const Problem p = make_problem(n, true, unsigned(n) + 1);
-  const auto seq = perturbed_sequence(p, kSteps, 7);
-  gwot::EmdOptions opt;
-  opt.max_iter = 0;
-  opt.dense_plan = false;
-  Index pivots = 0;
-  for (auto _ : state) {
-    gwot::EmdSolver<double> solver(p.a, p.b, opt);
-    pivots = 0;
-    for (const auto& M : seq) {
-      auto r = solver.solve(M);
-      pivots += r.iterations;
-      benchmark::DoNotOptimize(r.cost);
-    }
-  }
-  state.counters["pivots"] = double(pivots);
+  time_sequence(state, [](const Problem& p, const gwot::EmdOptions& opt) {
+    return [solver = gwot::EmdSolver<double>(p.a, p.b, opt)](const Matrix<double>& M) mutable {
+      return solver.solve(M);
+    };
+  });
 }
 
 }  // namespace

@@ -16,6 +16,8 @@ import numpy as np
 import torch
 from scipy.optimize import linear_sum_assignment
 
+import peer_report
+
 
 def graphs(rng, count, n=4):
     pos = rng.uniform(-1.0, 1.0, size=(count, n, 2))
@@ -103,10 +105,7 @@ def main():
              "|---|---|---|---|---|---|---|---|---|"]
     for dt, tt, tr, tp, diff, agree, fl in rows:
         lines.append(f"| {dt} | {tt:.4f} | {tr:.4f} | {tp:.4f} | {tt / tr:.1f}x | {tt / tp:.1f}x | {diff:.2e} | {agree} | {fl / 1e9:.1f} |")
-    print("\n".join(lines))
-    if args.markdown:
-        with open(args.markdown, "a") as f:
-            f.write("\n".join(lines) + "\n")
+    peer_report.emit(lines, args.markdown)
 
 
 if __name__ == "__main__":

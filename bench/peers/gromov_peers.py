@@ -17,6 +17,7 @@ import numpy as np
 import ot
 
 import gwot
+import peer_report
 
 
 def structure(rng, n, dim):
@@ -101,10 +102,7 @@ def main():
               "|---|---|---|---|---|---|---|---|---|"]
     for n, tp, tg, ip, ig, d, vp, vg in cg:
         lines.append(f"| {n} | {tp:.4f} | {tg:.4f} | {tp / tg:.1f}x | {ip} | {ig} | {d:.1e} | {vp:.10g} | {vg:.10g} |")
-    print("\n".join(lines))
-    if args.markdown:
-        with open(args.markdown, "a") as f:
-            f.write("\n".join(lines) + "\n")
+    peer_report.emit(lines, args.markdown)
 
 
 if __name__ == "__main__":

@@ -28,6 +28,7 @@
 #include <cstdlib>
 #include <exception>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -36,6 +37,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "gwot/assignment.hpp"
@@ -69,6 +71,21 @@ each row as N little-endian int64 values, -1 for an unmatched row (--out).
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+/// The value named by an option restricted to a few words; any other word is a usage error
+/// that lists them ("lsa: --algorithm must be auto, jv, sap or hungarian, got 'x'").
+template <class T>
+T parse_choice(const char* command, const char* option, const std::string& s,
+               std::initializer_list<std::pair<const char*, T>> choices) {
+  std::string words;
+  std::size_t k = 0;
+  for (const auto& [word, value] : choices) {
+    if (s == word) return value;
+    words += std::string(k == 0 ? "" : (k + 1 == choices.size() ? " or " : ", ")) + word;
+    ++k;
+  }
+  throw UsageError(std::string(command) + ": --" + option + " must be " + words + ", got '" + s + "'");
+}
 
 /// An I/O problem: exit status 1.
 struct IoError : std::runtime_error {
@@ -280,11 +297,16 @@ class JsonLine {
 // sinkhorn
 
 gwot::SinkhornMethod parse_method(const std::string& s) {
-  if (s == "kernel") return gwot::SinkhornMethod::Kernel;
-  if (s == "log") return gwot::SinkhornMethod::Log;
-  if (s == "epsilon_scaling") return gwot::SinkhornMethod::EpsilonScaling;
-  if (s == "auto") return gwot::SinkhornMethod::Auto;
-  throw UsageError("sinkhorn: --method must be kernel, log, epsilon_scaling or auto, got '" + s + "'");
+  return parse_choice<gwot::SinkhornMethod>("sinkhorn", "method", s,
+                                            {{"kernel", gwot::SinkhornMethod::Kernel},
+                                             {"log", gwot::SinkhornMethod::Log},
+                                             {"epsilon_scaling", gwot::SinkhornMethod::EpsilonScaling},
+                                             {"auto", gwot::SinkhornMethod::Auto}});
+}
+
+/// --dtype f64 / f32: whether the command runs in float.
+bool parse_f32(const char* command, const std::string& s) {
+  return parse_choice<bool>(command, "dtype", s, {{"f64", false}, {"f32", true}});
 }
 
 template <class Scalar>
@@ -357,21 +379,19 @@ int run_sinkhorn(int argc, char** argv) {
                   {"n", "m", "dtype", "a", "b", "M", "reg", "method", "max-iter", "tol", "reps",
                    "out-plan", "check-every", "threads"},
                   {});
-  const std::string dtype = args.str("dtype");
-  if (dtype == "f64") return run_sinkhorn_typed<double>(args, "float64");
-  if (dtype == "f32") return run_sinkhorn_typed<float>(args, "float32");
-  throw UsageError("sinkhorn: --dtype must be f64 or f32, got '" + dtype + "'");
+  return parse_f32("sinkhorn", args.str("dtype")) ? run_sinkhorn_typed<float>(args, "float32")
+                                                  : run_sinkhorn_typed<double>(args, "float64");
 }
 
 // ---------------------------------------------------------------------------------------------
 // lsa
 
 gwot::AssignmentAlgorithm parse_algorithm(const std::string& s) {
-  if (s == "auto") return gwot::AssignmentAlgorithm::Auto;
-  if (s == "jv") return gwot::AssignmentAlgorithm::JonkerVolgenant;
-  if (s == "sap") return gwot::AssignmentAlgorithm::ShortestAugmentingPath;
-  if (s == "hungarian") return gwot::AssignmentAlgorithm::Hungarian;
-  throw UsageError("lsa: --algorithm must be auto, jv, sap or hungarian, got '" + s + "'");
+  return parse_choice<gwot::AssignmentAlgorithm>("lsa", "algorithm", s,
+                                                 {{"auto", gwot::AssignmentAlgorithm::Auto},
+                                                  {"jv", gwot::AssignmentAlgorithm::JonkerVolgenant},
+                                                  {"sap", gwot::AssignmentAlgorithm::ShortestAugmentingPath},
+                                                  {"hungarian", gwot::AssignmentAlgorithm::Hungarian}});
 }
 
 template <class Scalar>
@@ -419,10 +439,8 @@ int run_lsa_typed(const Args& args, const char* dtype) {
 int run_lsa(int argc, char** argv) {
   const Args args("lsa", argc, argv, 2, {"n", "m", "cost", "reps", "out", "dtype", "algorithm"},
                   {"maximize"});
-  const std::string dtype = args.str_or("dtype", "f64");
-  if (dtype == "f64") return run_lsa_typed<double>(args, "float64");
-  if (dtype == "f32") return run_lsa_typed<float>(args, "float32");
-  throw UsageError("lsa: --dtype must be f64 or f32, got '" + dtype + "'");
+  return parse_f32("lsa", args.str_or("dtype", "f64")) ? run_lsa_typed<float>(args, "float32")
+                                                      : run_lsa_typed<double>(args, "float64");
 }
 
 }  // namespace

@@ -372,6 +372,13 @@ def sinkhorn_cells(row, with_single=True):
                     load_str(row), check_str(row)]
 
 
+def sinkhorn_section(title, rows):
+    """A report section (title, header, cells, rows); the single-thread columns appear when any
+    row has them."""
+    with_single = any("gwot1t_min_s" in r for r in rows)
+    return title, sinkhorn_header(rows), [sinkhorn_cells(r, with_single) for r in rows], rows
+
+
 def format_sinkhorn_row(row):
     single = "gwot1t_min_s" in row
     return "  ".join("%s=%s" % (h, c) for h, c in zip(sinkhorn_header([row]), sinkhorn_cells(row, single)))
@@ -493,20 +500,21 @@ def parse_sizes(s):
     return sizes
 
 
-def parse_only(s):
+def parse_subset(s, allowed, usage):
+    """A non-empty comma-separated subset of allowed; usage starts the error ("--only takes ...")."""
     parts = [x.strip() for x in s.split(",") if x.strip()]
-    bad = [p for p in parts if p not in CASES]
+    bad = [p for p in parts if p not in allowed]
     if bad or not parts:
-        raise argparse.ArgumentTypeError("--only takes a comma-separated subset of %s, got %r" % (",".join(CASES), s))
+        raise argparse.ArgumentTypeError("%s of %s, got %r" % (usage, ",".join(allowed), s))
     return parts
+
+
+def parse_only(s):
+    return parse_subset(s, CASES, "--only takes a comma-separated subset")
 
 
 def parse_classes(s):
-    parts = [x.strip() for x in s.split(",") if x.strip()]
-    bad = [p for p in parts if p not in LSA_CLASSES]
-    if bad or not parts:
-        raise argparse.ArgumentTypeError("--classes takes a subset of %s, got %r" % (",".join(LSA_CLASSES), s))
-    return parts
+    return parse_subset(s, LSA_CLASSES, "--classes takes a subset")
 
 
 def main(argv=None):
@@ -604,17 +612,13 @@ def main(argv=None):
     # ---- report
     sections = []
     if results["sinkhorn"]:
-        sections.append(("Sinkhorn, kernel mode: gwot Kernel vs POT ot.sinkhorn(method='sinkhorn'), reg=%g, "
-                         "K=%d iterations, stopThr=tol=0" % (opts.reg, opts.kernel_iter),
-                         sinkhorn_header(results["sinkhorn"]),
-                         [sinkhorn_cells(r, any("gwot1t_min_s" in x for x in results["sinkhorn"])) for r in results["sinkhorn"]],
-                         results["sinkhorn"]))
+        sections.append(sinkhorn_section("Sinkhorn, kernel mode: gwot Kernel vs POT ot.sinkhorn(method='sinkhorn'), reg=%g, "
+                                         "K=%d iterations, stopThr=tol=0" % (opts.reg, opts.kernel_iter),
+                                         results["sinkhorn"]))
     if results["log"]:
-        sections.append(("Sinkhorn, log domain: gwot Log vs POT ot.sinkhorn(method='sinkhorn_log'), reg=%g, "
-                         "K=%d iterations, stopThr=tol=0" % (opts.log_reg, opts.log_iter),
-                         sinkhorn_header(results["log"]),
-                         [sinkhorn_cells(r, any("gwot1t_min_s" in x for x in results["log"])) for r in results["log"]],
-                         results["log"]))
+        sections.append(sinkhorn_section("Sinkhorn, log domain: gwot Log vs POT ot.sinkhorn(method='sinkhorn_log'), reg=%g, "
+                                         "K=%d iterations, stopThr=tol=0" % (opts.log_reg, opts.log_iter),
+                                         results["log"]))
     if results["lsa"]:
         sections.append(("Linear sum assignment: gwot vs scipy.optimize.linear_sum_assignment (square, float64)",
                          LSA_HEADER, [lsa_cells(r) for r in results["lsa"]], results["lsa"]))
