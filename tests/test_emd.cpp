@@ -21,11 +21,7 @@ using gwot::Index;
 using gwot::Matrix;
 using gwot::Status;
 using gwot::Vector;
-using gwot::testing::contains;
-using gwot::testing::gaussian_points;
-using gwot::testing::max_abs_diff;
-using gwot::testing::message_of;
-using gwot::testing::sq_distances;
+using namespace gwot::testing;  // test_util.hpp's helpers
 
 namespace {
 
