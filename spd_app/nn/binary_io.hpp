@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "nn/tensor.hpp"
 
@@ -21,6 +22,11 @@ class BinaryWriter {
  public:
   explicit BinaryWriter(std::ostream& out) : out_(out) {}
   void magic(const char (&m)[9]) { out_.write(m, 8); }
+  // The start of every file of the format: its magic and version.
+  void header(const char (&m)[9], std::uint32_t version) {
+    magic(m);
+    number(version);
+  }
   template <class T>
   void number(T v) {
     out_.write(reinterpret_cast<const char*>(&v), sizeof v);
@@ -57,6 +63,12 @@ class BinaryReader {
     char got[8];
     raw(got, 8, "the header");
     if (std::string(got, 8) != std::string(m, 8)) fail(std::string("not ") + kind + " (bad magic)");
+  }
+  // Checks what BinaryWriter::header wrote; `kind` names the file in messages ("an Adam state").
+  void header(const char (&m)[9], const char* kind, std::uint32_t version) {
+    magic(m, kind);
+    const auto got = number<std::uint32_t>("the version");
+    if (got != version) fail("unsupported version " + std::to_string(got));
   }
   template <class T>
   T number(const std::string& context) {
@@ -95,5 +107,41 @@ class BinaryReader {
   std::istream& in_;
   std::string what_;
 };
+
+// How read_parameter_table's messages name what is read ("stream", "state"), what it is read
+// into ("model", "optimiser") and the arrays ("the values of", "the state of").
+struct TableWords {
+  const char* stream;
+  const char* owner;
+  const char* arrays;
+};
+
+// The table parameter files and optimiser states share: a u64 count, then per parameter its
+// name, its shape and `arrays` float32 arrays of that shape (written in that order). Returns
+// out[a][i], array a of parameter i, after checking every count, name and shape against `params`,
+// so that a failed read leaves the caller's model or optimiser as it was.
+inline std::vector<std::vector<Matrix>> read_parameter_table(BinaryReader& r,
+                                                             const ParameterList& params,
+                                                             std::size_t arrays,
+                                                             const TableWords& words) {
+  const auto count = r.number<std::uint64_t>("the parameter count");
+  if (count != params.size())
+    r.fail(std::string("the ") + words.stream + " holds " + std::to_string(count) +
+           " parameters, the " + words.owner + " has " + std::to_string(params.size()));
+  std::vector<std::vector<Matrix>> out(arrays, std::vector<Matrix>(params.size()));
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const Parameter& p = *params[i];
+    const std::string name = r.string("the name of parameter " + std::to_string(i));
+    if (name != p.name)
+      r.fail("parameter " + std::to_string(i) + " is '" + name + "' in the " + words.stream +
+             " but '" + p.name + "' in the " + words.owner);
+    r.shape(p.value, name);
+    for (std::vector<Matrix>& a : out) {
+      a[i].resize(p.value.rows(), p.value.cols());
+      r.data(a[i], std::string(words.arrays) + " '" + name + "'");
+    }
+  }
+  return out;
+}
 
 }  // namespace spd::nn::detail

@@ -53,27 +53,7 @@ void write_buffers(detail::BinaryWriter& w, const ParameterList& params,
   }
 }
 
-// Reads what write_buffers wrote into fresh buffers (the caller commits them on success).
-void read_buffers(detail::BinaryReader& r, const ParameterList& params,
-                  const std::vector<std::vector<Matrix>*>& buffers) {
-  const auto count = r.number<std::uint64_t>("the parameter count");
-  if (count != params.size())
-    r.fail("the state holds " + std::to_string(count) + " parameters, the optimiser has " +
-           std::to_string(params.size()));
-  for (auto* b : buffers) b->resize(params.size());
-  for (std::size_t i = 0; i < params.size(); ++i) {
-    const Parameter& p = *params[i];
-    const std::string name = r.string("the name of parameter " + std::to_string(i));
-    if (name != p.name)
-      r.fail("parameter " + std::to_string(i) + " is '" + name + "' in the state but '" + p.name +
-             "' in the optimiser");
-    r.shape(p.value, name);
-    for (auto* b : buffers) {
-      (*b)[i].resize(p.value.rows(), p.value.cols());
-      r.data((*b)[i], "the state of '" + name + "'");
-    }
-  }
-}
+constexpr detail::TableWords kStateWords{"state", "optimiser", "the state of"};
 
 }  // namespace
 
@@ -138,8 +118,7 @@ void Adam::step() {
 
 void Adam::save_state(std::ostream& out) const {
   detail::BinaryWriter w(out);
-  w.magic(kAdamMagic);
-  w.number(kStateVersion);
+  w.header(kAdamMagic, kStateVersion);
   w.number<std::int64_t>(t_);
   write_buffers(w, params_, {&m_, &v_});
   w.finish("Adam::save_state");
@@ -147,16 +126,13 @@ void Adam::save_state(std::ostream& out) const {
 
 void Adam::load_state(std::istream& in) {
   detail::BinaryReader r(in, "Adam::load_state");
-  r.magic(kAdamMagic, "an Adam state");
-  const auto version = r.number<std::uint32_t>("the version");
-  if (version != kStateVersion) r.fail("unsupported version " + std::to_string(version));
+  r.header(kAdamMagic, "an Adam state", kStateVersion);
   const auto t = r.number<std::int64_t>("the step count");
   if (t < 0) r.fail("negative step count " + std::to_string(t));
-  std::vector<Matrix> m, v;
-  read_buffers(r, params_, {&m, &v});
+  auto mv = detail::read_parameter_table(r, params_, 2, kStateWords);
   t_ = t;
-  m_ = std::move(m);
-  v_ = std::move(v);
+  m_ = std::move(mv[0]);
+  v_ = std::move(mv[1]);
 }
 
 RMSprop::RMSprop(ParameterList params, const RMSpropOptions& options)
@@ -187,20 +163,15 @@ void RMSprop::step() {
 
 void RMSprop::save_state(std::ostream& out) const {
   detail::BinaryWriter w(out);
-  w.magic(kRmspropMagic);
-  w.number(kStateVersion);
+  w.header(kRmspropMagic, kStateVersion);
   write_buffers(w, params_, {&v_});
   w.finish("RMSprop::save_state");
 }
 
 void RMSprop::load_state(std::istream& in) {
   detail::BinaryReader r(in, "RMSprop::load_state");
-  r.magic(kRmspropMagic, "an RMSprop state");
-  const auto version = r.number<std::uint32_t>("the version");
-  if (version != kStateVersion) r.fail("unsupported version " + std::to_string(version));
-  std::vector<Matrix> v;
-  read_buffers(r, params_, {&v});
-  v_ = std::move(v);
+  r.header(kRmspropMagic, "an RMSprop state", kStateVersion);
+  v_ = std::move(detail::read_parameter_table(r, params_, 1, kStateWords)[0]);
 }
 
 double clip_grad_norm(const ParameterList& params, double max_norm) {

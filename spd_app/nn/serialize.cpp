@@ -1,4 +1,5 @@
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "nn/binary_io.hpp"
@@ -19,8 +20,7 @@ void check_not_null(const ParameterList& params, const char* where) {
 void save_parameters(std::ostream& out, const ParameterList& params) {
   check_not_null(params, "save_parameters");
   detail::BinaryWriter w(out);
-  w.magic(kParamMagic);
-  w.number(kParamVersion);
+  w.header(kParamMagic, kParamVersion);
   w.number<std::uint64_t>(params.size());
   for (const Parameter* p : params) {
     w.string(p->name);
@@ -33,26 +33,11 @@ void save_parameters(std::ostream& out, const ParameterList& params) {
 void load_parameters(std::istream& in, const ParameterList& params) {
   check_not_null(params, "load_parameters");
   detail::BinaryReader r(in, "load_parameters");
-  r.magic(kParamMagic, "a parameter file");
-  const auto version = r.number<std::uint32_t>("the version");
-  if (version != kParamVersion) r.fail("unsupported version " + std::to_string(version));
-  const auto count = r.number<std::uint64_t>("the parameter count");
-  if (count != params.size())
-    r.fail("the stream holds " + std::to_string(count) + " parameters, the model has " +
-           std::to_string(params.size()));
+  r.header(kParamMagic, "a parameter file", kParamVersion);
   // Everything is read and checked before anything is assigned: a failed load leaves the
   // model as it was.
-  std::vector<Matrix> values(params.size());
-  for (std::size_t i = 0; i < params.size(); ++i) {
-    const Parameter& p = *params[i];
-    const std::string name = r.string("the name of parameter " + std::to_string(i));
-    if (name != p.name)
-      r.fail("parameter " + std::to_string(i) + " is '" + name + "' in the stream but '" + p.name +
-             "' in the model");
-    r.shape(p.value, name);
-    values[i].resize(p.value.rows(), p.value.cols());
-    r.data(values[i], "the values of '" + name + "'");
-  }
+  const std::vector<Matrix> values =
+      std::move(detail::read_parameter_table(r, params, 1, {"stream", "model", "the values of"})[0]);
   for (std::size_t i = 0; i < params.size(); ++i) params[i]->value = values[i];  // same size: the storage stays put
 }
 

@@ -34,6 +34,21 @@ inline double weighted_sum(const Matrix& out, const Matrix& w) {
   return (out.cast<double>().array() * w.cast<double>().array()).sum();
 }
 
+// The gradients of every parameter of a module (GRUCell, QMixer, ...), back to back in
+// parameters() order, as one 1 x n row.
+template <class Module>
+Matrix flat_grads(Module& module) {
+  Eigen::Index n = 0;
+  for (auto* p : module.parameters()) n += p->grad.size();
+  Matrix out(1, n);
+  n = 0;
+  for (auto* p : module.parameters()) {
+    std::copy(p->grad.data(), p->grad.data() + p->grad.size(), out.data() + n);
+    n += p->grad.size();
+  }
+  return out;
+}
+
 // Central differences of loss() in every entry of `value` against `analytic`; returns the
 // number of entries off by more than abs_tol + rel_tol * max(|analytic|, |fd|).
 inline int gradient_mismatches(Matrix& value, const Matrix& analytic, const std::function<double()>& loss,

@@ -25,18 +25,6 @@ GRUCell reference_cell() {
   return cell;
 }
 
-Matrix flat_grads(GRUCell& cell) {
-  Eigen::Index n = 0;
-  for (auto* p : cell.parameters()) n += p->grad.size();
-  Matrix out(1, n);
-  n = 0;
-  for (auto* p : cell.parameters()) {
-    std::copy(p->grad.data(), p->grad.data() + p->grad.size(), out.data() + n);
-    n += p->grad.size();
-  }
-  return out;
-}
-
 }  // namespace
 
 TEST_CASE("nn: GRU sequence matches PyTorch GRUCell (outputs, BPTT, dx, dh0)") {

@@ -32,18 +32,6 @@ void clear_of_zero(Linear& lin, const std::function<Matrix()>& values, float mar
   }
 }
 
-Matrix flat_grads(QMixer& m) {
-  Eigen::Index n = 0;
-  for (auto* p : m.parameters()) n += p->grad.size();
-  Matrix out(1, n);
-  n = 0;
-  for (auto* p : m.parameters()) {
-    std::copy(p->grad.data(), p->grad.data() + p->grad.size(), out.data() + n);
-    n += p->grad.size();
-  }
-  return out;
-}
-
 }  // namespace
 
 TEST_CASE("nn: QMixer matches pymarl2's nmix Mixer") {

@@ -34,6 +34,14 @@ void check_against_torch(const std::function<std::unique_ptr<spd::nn::Optimizer>
   }
 }
 
+// The factory check_against_torch takes: an Opt with `options` over the given parameters.
+template <class Opt, class Options>
+auto optimizer(const Options& options) {
+  return [options](ParameterList ps) -> std::unique_ptr<spd::nn::Optimizer> {
+    return std::make_unique<Opt>(std::move(ps), options);
+  };
+}
+
 // A small model: a GRU over a short sequence and a linear head, loss = sum(y .* w).
 struct Model {
   spd::nn::GRUCell gru{3, 4, "gru"};
@@ -109,35 +117,16 @@ TEST_CASE("nn: Adam and RMSprop steps match PyTorch") {
       0.463266224f, 1.06438494f, -0.802576303f, -1.15689766f, -0.879527211f, -0.229327112f,
       0.515880108f, 1.1100601f};
 
-  check_against_torch([](ParameterList ps) {
-    spd::nn::AdamOptions o;
-    o.lr = 0.01;
-    return std::make_unique<spd::nn::Adam>(std::move(ps), o);
-  }, kAdamDefault);
-  check_against_torch([](ParameterList ps) {
-    spd::nn::AdamOptions o;
-    o.lr = 0.05;
-    o.beta1 = 0.8;
-    o.beta2 = 0.95;
-    o.eps = 1e-6;
-    o.weight_decay = 0.1;
-    return std::make_unique<spd::nn::Adam>(std::move(ps), o);
-  }, kAdamDecay);
-  check_against_torch([](ParameterList ps) {
-    spd::nn::RMSpropOptions o;
-    o.lr = 0.01;
-    o.alpha = 0.99;
-    o.eps = 1e-8;
-    return std::make_unique<spd::nn::RMSprop>(std::move(ps), o);
-  }, kRmspropDefault);
-  check_against_torch([](ParameterList ps) {
-    spd::nn::RMSpropOptions o;
-    o.lr = 0.02;
-    o.alpha = 0.9;
-    o.eps = 1e-5;
-    o.weight_decay = 0.05;
-    return std::make_unique<spd::nn::RMSprop>(std::move(ps), o);
-  }, kRmspropDecay);
+  using spd::nn::Adam, spd::nn::AdamOptions, spd::nn::RMSprop, spd::nn::RMSpropOptions;
+  check_against_torch(optimizer<Adam>(AdamOptions{.lr = 0.01}), kAdamDefault);
+  check_against_torch(optimizer<Adam>(AdamOptions{
+                          .lr = 0.05, .beta1 = 0.8, .beta2 = 0.95, .eps = 1e-6, .weight_decay = 0.1}),
+                      kAdamDecay);
+  check_against_torch(optimizer<RMSprop>(RMSpropOptions{.lr = 0.01, .alpha = 0.99, .eps = 1e-8}),
+                      kRmspropDefault);
+  check_against_torch(optimizer<RMSprop>(RMSpropOptions{
+                          .lr = 0.02, .alpha = 0.9, .eps = 1e-5, .weight_decay = 0.05}),
+                      kRmspropDecay);
 
   Parameter p{"p", Matrix::Zero(1, 2), Matrix::Ones(1, 2)};
   spd::nn::Adam adam({&p}, spd::nn::AdamOptions{});
