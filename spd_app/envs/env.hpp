@@ -3,7 +3,6 @@
 // football later), shaped after pymarl's MultiAgentEnv: a fixed number of learner-controlled
 // agents with discrete actions, per-agent float observations and a global float state.
 #include <cstdint>
-#include <random>
 #include <span>
 #include <string>
 
@@ -51,11 +50,5 @@ class MultiAgentEnv {
   virtual std::string rng_state() const = 0;
   virtual void set_rng_state(const std::string& state) = 0;
 };
-
-// rng_state()/set_rng_state() for environments whose generator is a std::mt19937_64: the
-// standard's text form, and its strict reading (std::invalid_argument "<who>: ..." for text that
-// is not exactly one generator state).
-std::string generator_text(const std::mt19937_64& rng);
-std::mt19937_64 parse_generator_text(const std::string& text, const char* who);
 
 }  // namespace spd::envs

@@ -2,30 +2,17 @@
 // keepers, the right centre-back, uncontrolled left players and any AI player that has the ball.
 // These are Match members (declared in football_match.hpp) so they share its bookkeeping; they
 // only set a player's wanted motion or start one of his actions.
-// No floating-point contraction, so a replay gives the same trajectory whatever -march the
-// build uses (as the MPE sources do).
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=off")
-#endif
+#include "envs/fp_contract_off.hpp"  // first: floating-point results must not depend on -march
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 
 #include "envs/football_match.hpp"
+#include "envs/generator.hpp"
 
 namespace spd::envs::football {
-
-namespace {
-
-double uniform(std::mt19937_64& rng, double lo, double hi) {
-  const double u = static_cast<double>(rng() >> 11) * 0x1p-53;
-  return lo + (hi - lo) * u;
-}
-
-}  // namespace
 
 void Match::run_to(int i, Vec2 target, double speed) {
   Player& p = players_[static_cast<std::size_t>(i)];

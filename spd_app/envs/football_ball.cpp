@@ -1,10 +1,5 @@
-// No floating-point contraction, so a replay gives the same trajectory whatever -march the
-// build uses (as the MPE sources do).
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=off")
-#endif
+#include "envs/fp_contract_off.hpp"  // first: floating-point results must not depend on -march
+
 #include "envs/football_ball.hpp"
 
 #include <algorithm>

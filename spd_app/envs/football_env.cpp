@@ -1,14 +1,11 @@
-// No floating-point contraction, so a replay gives the same trajectory whatever -march the
-// build uses (as the MPE sources do).
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=off")
-#endif
+#include "envs/fp_contract_off.hpp"  // first: floating-point results must not depend on -march
+
 #include "envs/football_env.hpp"
 
 #include <algorithm>
 #include <stdexcept>
+
+#include "envs/generator.hpp"
 
 namespace spd::envs {
 
@@ -82,19 +79,14 @@ FootballEnv::FootballEnv(const FootballConfig& config, std::uint64_t seed)
 
 void FootballEnv::seed(std::uint64_t seed) { rng_.seed(seed); }
 
-double FootballEnv::uniform(double lo, double hi) {
-  const double u = static_cast<double>(rng_() >> 11) * 0x1p-53;
-  return lo + (hi - lo) * u;
-}
-
 void FootballEnv::reset() {
   FootballLayout l = football_start_layout(scenario_.full_court);
   const double r = scenario_.random_init;
   if (r > 0.0) {
     // SPD's random init: a box offset per CM in scenario units, x then y per player.
     for (int k = 1; k <= 3; ++k) {
-      const double ox_ = uniform(-r, r);
-      const double oy_ = uniform(-0.42 * r, 0.42 * r);
+      const double ox_ = uniform(rng_, -r, r);
+      const double oy_ = uniform(rng_, -0.42 * r, 0.42 * r);
       Vec2& p = l.players[static_cast<std::size_t>(k)];
       p.x += ox_ * kFormationX;
       p.y += oy_ * kFormationY;

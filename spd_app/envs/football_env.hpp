@@ -93,7 +93,6 @@ class FootballEnv final : public MultiAgentEnv {
 
  private:
   void start(const FootballLayout& layout);
-  double uniform(double lo, double hi);
   void fill_obs(int agent, std::span<float> out) const;
 
   FootballConfig config_;

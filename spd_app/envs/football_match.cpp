@@ -1,16 +1,13 @@
-// No floating-point contraction, so a replay gives the same trajectory whatever -march the
-// build uses (as the MPE sources do).
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=off")
-#endif
+#include "envs/fp_contract_off.hpp"  // first: floating-point results must not depend on -march
+
 #include "envs/football_match.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
+
+#include "envs/generator.hpp"
 
 namespace spd::envs::football {
 
@@ -26,11 +23,6 @@ constexpr double kKickFollow = 0.15;    // s of animation after the strike
 constexpr double kTackleLen = 0.45;
 constexpr double kSlideLen = 0.6;
 constexpr double kDownLen = 0.75;
-
-double uniform(std::mt19937_64& rng, double lo, double hi) {
-  const double u = static_cast<double>(rng() >> 11) * 0x1p-53;
-  return lo + (hi - lo) * u;
-}
 
 double sign(double v) { return v < 0 ? -1.0 : 1.0; }
 

@@ -1,12 +1,11 @@
 #include "envs/football_replay.hpp"
 
-#include <cctype>
-#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include "envs/actions_csv.hpp"
 #include "envs/football_env.hpp"
 
 namespace spd::envs {
@@ -19,28 +18,6 @@ namespace {
   throw std::runtime_error(m);
 }
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-bool is_name(std::string_view f) {
-  return !f.empty() && (std::isalpha(static_cast<unsigned char>(f.front())) || f.front() == '_');
-}
-
 void append_num(std::string& s, double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.9g", v);
@@ -50,55 +27,33 @@ void append_num(std::string& s, double v) {
 }  // namespace
 
 std::vector<std::array<int, 3>> parse_football_actions_csv(std::string_view text, std::string_view source) {
-  std::vector<std::array<int, 3>> rows;
-  int line_no = 0;
-  bool first = true;
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    std::string_view line = text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
-    pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
-    ++line_no;
-    line = trim(line);
-    if (line.empty()) continue;
-    const auto fields = split(line);
-    if (first) {
-      first = false;
-      bool names = true;
-      for (auto f : fields) names = names && is_name(f);
-      if (names) {
-        if (fields.size() != 3) {
-          std::string m = "header has ";
-          m.append(std::to_string(fields.size())).append(" names, expected 3 (one per agent)");
-          fail(source, line_no, m);
-        }
-        continue;
-      }
-    }
-    if (fields.size() != 3) {
-      std::string m = "expected 3 actions, got ";
-      m.append(std::to_string(fields.size()));
+  // std::isspace's blanks in the C locale.
+  const ActionsCsv csv = parse_actions_csv(text, 3, kFootballActions, " \t\n\v\f\r");
+  const ActionsCsvError& e = csv.error;
+  const int line_no = static_cast<int>(e.line);
+  std::string m;
+  switch (e.problem) {
+    case ActionsCsvProblem::None: break;
+    case ActionsCsvProblem::HeaderWidth:
+      m = "header has ";
+      m.append(std::to_string(e.fields)).append(" names, expected 3 (one per agent)");
       fail(source, line_no, m);
-    }
-    std::array<int, 3> row{};
-    for (std::size_t k = 0; k < 3; ++k) {
-      const std::string_view f = fields[k];
-      int v = 0;
-      const auto res = std::from_chars(f.data(), f.data() + f.size(), v);
-      if (res.ec != std::errc() || res.ptr != f.data() + f.size()) {
-        std::string m = "field ";
-        m.append(std::to_string(k + 1)).append(" '").append(f).append("' is not an integer");
-        fail(source, line_no, m);
-      }
-      if (v < 0 || v >= kFootballActions) {
-        std::string m = "action ";
-        m.append(std::to_string(v)).append(" of agent ").append(std::to_string(k)).append(" is outside [0, 19)");
-        fail(source, line_no, m);
-      }
-      row[k] = v;
-    }
-    rows.push_back(row);
+    case ActionsCsvProblem::RowWidth:
+      m = "expected 3 actions, got ";
+      m.append(std::to_string(e.fields));
+      fail(source, line_no, m);
+    case ActionsCsvProblem::NotInteger:
+      m = "field ";
+      m.append(std::to_string(e.column + 1)).append(" '").append(e.field).append("' is not an integer");
+      fail(source, line_no, m);
+    case ActionsCsvProblem::OutOfRange:
+      m = "action ";
+      m.append(std::to_string(e.value)).append(" of agent ").append(std::to_string(e.column)).append(" is outside [0, 19)");
+      fail(source, line_no, m);
   }
+  std::vector<std::array<int, 3>> rows;
+  rows.reserve(csv.rows.size());
+  for (const std::vector<int>& r : csv.rows) rows.push_back({r[0], r[1], r[2]});
   return rows;
 }
 

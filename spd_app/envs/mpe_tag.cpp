@@ -1,15 +1,13 @@
-// Rewards and observations are compared with numpy's bit for bit; see mpe_world.cpp.
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=off")
-#endif
+#include "envs/fp_contract_off.hpp"  // first: floating-point results must not depend on -march
+
 #include "envs/mpe_tag.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+
+#include "envs/generator.hpp"
 
 namespace spd::envs {
 
@@ -164,13 +162,6 @@ MpeTagEnv::MpeTagEnv(const MpeTagConfig& config, std::uint64_t seed)
 
 void MpeTagEnv::seed(std::uint64_t seed) { rng_.seed(seed); }
 
-double MpeTagEnv::uniform(double lo, double hi) {
-  // 53 random bits, the same construction as numpy's random(); std::uniform_real_distribution
-  // is left to the library and would make start states differ between standard libraries.
-  const double u = static_cast<double>(rng_() >> 11) * 0x1p-53;
-  return lo + (hi - lo) * u;
-}
-
 int MpeTagEnv::uniform_action() {
   // 2^64 - 1 is a multiple of 5, so rejecting only the top value leaves r % 5 exactly uniform.
   std::uint64_t r = 0;
@@ -183,14 +174,14 @@ int MpeTagEnv::uniform_action() {
 void MpeTagEnv::reset() {
   // Draw order of simple_tag.py reset_world: agents (x, y each), then landmarks.
   for (int i = 0; i < num_agents_; ++i) {
-    const double x = uniform(-1.0, 1.0);
-    const double y = uniform(-1.0, 1.0);
+    const double x = uniform(rng_, -1.0, 1.0);
+    const double y = uniform(rng_, -1.0, 1.0);
     world_.set_pos(i, {x, y});
     world_.set_vel(i, {});
   }
   for (int l = num_agents_; l < world_.size(); ++l) {
-    const double x = uniform(-0.9, 0.9);
-    const double y = uniform(-0.9, 0.9);
+    const double x = uniform(rng_, -0.9, 0.9);
+    const double y = uniform(rng_, -0.9, 0.9);
     world_.set_pos(l, {x, y});
     world_.set_vel(l, {});
   }

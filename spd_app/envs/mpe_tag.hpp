@@ -101,7 +101,6 @@ class MpeTagEnv final : public MultiAgentEnv {
 
  private:
   StepResult advance();
-  double uniform(double lo, double hi);
   int uniform_action();
 
   MpeTagConfig config_;

@@ -1,10 +1,5 @@
-// numpy evaluates every operation separately; fused multiply-adds (-march=native on FMA CPUs
-// with GCC's default -ffp-contract=fast) would round differently and break bit-parity.
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=off")
-#endif
+#include "envs/fp_contract_off.hpp"  // first: floating-point results must not depend on -march
+
 #include "envs/mpe_world.hpp"
 
 #include <cmath>

@@ -1,7 +1,6 @@
 #include "envs/replay.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -9,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "envs/actions_csv.hpp"
 #include "envs/mpe_tag.hpp"
 
 namespace spd::envs {
@@ -80,32 +80,6 @@ std::string json_detail(const char* what) {
   return colon == std::string::npos ? s : s.substr(colon + 2);
 }
 
-std::string_view trim(std::string_view s) {
-  const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
-  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split_fields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos
-                                                                             : comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return fields;
-}
-
-bool is_name(std::string_view field) {
-  if (field.empty()) return false;
-  const char c = field.front();
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
-}
-
 std::string format_double(double v) {
   char buf[40];
   const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -172,52 +146,26 @@ MpeStartState parse_mpe_state_json(std::string_view text, std::string_view sourc
 
 std::vector<std::vector<int>> parse_mpe_actions_csv(std::string_view text, int num_agents,
                                                     std::string_view source) {
-  std::vector<std::vector<int>> rows;
-  std::size_t line_no = 0;
-  std::size_t pos = 0;
-  bool first_content_line = true;
-  while (pos <= text.size()) {
-    const auto nl = text.find('\n', pos);
-    const std::string_view raw =
-        text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
-    pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
-    ++line_no;
-    const std::string_view line = trim(raw);
-    if (line.empty()) continue;
-    const auto fields = split_fields(line);
-    const std::string where = "line " + std::to_string(line_no);
-    const bool header = first_content_line &&
-                        std::all_of(fields.begin(), fields.end(), [](std::string_view f) { return is_name(f); });
-    first_content_line = false;
-    if (header) {
-      if (fields.size() != static_cast<std::size_t>(num_agents)) {
-        fail(source, where + ": the header names " + std::to_string(fields.size()) +
-                         " columns, expected one per agent (" + std::to_string(num_agents) + ")");
-      }
-      continue;
-    }
-    const std::string step = where + " (step " + std::to_string(rows.size() + 1) + ")";
-    if (fields.size() != static_cast<std::size_t>(num_agents)) {
+  ActionsCsv csv = parse_actions_csv(text, static_cast<std::size_t>(num_agents), kNumMoveActions,
+                                     " \t\r");
+  const ActionsCsvError& e = csv.error;
+  const std::string where = "line " + std::to_string(e.line);
+  const std::string step = where + " (step " + std::to_string(e.step) + ")";
+  const std::string col = step + ", column " + std::to_string(e.column + 1);
+  switch (e.problem) {
+    case ActionsCsvProblem::None: break;
+    case ActionsCsvProblem::HeaderWidth:
+      fail(source, where + ": the header names " + std::to_string(e.fields) +
+                       " columns, expected one per agent (" + std::to_string(num_agents) + ")");
+    case ActionsCsvProblem::RowWidth:
       fail(source, step + ": expected " + std::to_string(num_agents) +
-                       " actions (one per agent), got " + std::to_string(fields.size()));
-    }
-    std::vector<int> row(static_cast<std::size_t>(num_agents));
-    for (std::size_t k = 0; k < fields.size(); ++k) {
-      const std::string_view f = fields[k];
-      const std::string col = step + ", column " + std::to_string(k + 1);
-      int v = 0;
-      const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
-      if (f.empty() || ec != std::errc() || end != f.data() + f.size()) {
-        fail(source, col + ": '" + std::string(f) + "' is not an integer action");
-      }
-      if (v < 0 || v >= kNumMoveActions) {
-        fail(source, col + ": action " + std::to_string(v) + " is outside 0..4");
-      }
-      row[k] = v;
-    }
-    rows.push_back(std::move(row));
+                       " actions (one per agent), got " + std::to_string(e.fields));
+    case ActionsCsvProblem::NotInteger:
+      fail(source, col + ": '" + std::string(e.field) + "' is not an integer action");
+    case ActionsCsvProblem::OutOfRange:
+      fail(source, col + ": action " + std::to_string(e.value) + " is outside 0..4");
   }
-  return rows;
+  return std::move(csv.rows);
 }
 
 MpeTrace replay_mpe(const MpeStartState& start, const std::vector<std::vector<int>>& actions,
