@@ -204,38 +204,41 @@ void FootballEnv::fill_obs(int agent, std::span<float> o) const {
   const int ego = controlled_player(agent);
   const Vec2 e = match_.player(ego).pos;
   const float ex = ox(e.x), ey = oy(e.y);
-  std::size_t k = 0;
-  o[k++] = ex;
-  o[k++] = ey;
+  o[0] = ex;
+  o[1] = ey;
+  fill_frame(o, 2, ex, ey, ego);
+}
+
+void FootballEnv::fill_frame(std::span<float> out, std::size_t k, float rx, float ry, int skip) const {
   for (int j = 0; j < football::kNumLeft; ++j) {
-    if (j == ego) continue;
-    o[k++] = ox(match_.player(j).pos.x) - ex;
-    o[k++] = oy(match_.player(j).pos.y) - ey;
+    if (j == skip) continue;
+    out[k++] = ox(match_.player(j).pos.x) - rx;
+    out[k++] = oy(match_.player(j).pos.y) - ry;
   }
   for (int j = 0; j < football::kNumLeft; ++j) {
-    o[k++] = dx(match_.player(j).vel.x);
-    o[k++] = dy(match_.player(j).vel.y);
+    out[k++] = dx(match_.player(j).vel.x);
+    out[k++] = dy(match_.player(j).vel.y);
   }
   for (int j = football::kNumLeft; j < football::kNumPlayers; ++j) {
-    o[k++] = ox(match_.player(j).pos.x) - ex;
-    o[k++] = oy(match_.player(j).pos.y) - ey;
+    out[k++] = ox(match_.player(j).pos.x) - rx;
+    out[k++] = oy(match_.player(j).pos.y) - ry;
   }
   for (int j = football::kNumLeft; j < football::kNumPlayers; ++j) {
-    o[k++] = dx(match_.player(j).vel.x);
-    o[k++] = dy(match_.player(j).vel.y);
+    out[k++] = dx(match_.player(j).vel.x);
+    out[k++] = dy(match_.player(j).vel.y);
   }
   const football::BallState& b = match_.ball();
-  o[k++] = ox(b.pos.x) - ex;
-  o[k++] = oy(b.pos.y) - ey;
-  o[k++] = static_cast<float>(b.pos.z);
-  o[k++] = dx(b.vel.x);
-  o[k++] = dy(b.vel.y);
-  o[k++] = static_cast<float>(b.vel.z * 0.1);
+  out[k++] = ox(b.pos.x) - rx;
+  out[k++] = oy(b.pos.y) - ry;
+  out[k++] = static_cast<float>(b.pos.z);
+  out[k++] = dx(b.vel.x);
+  out[k++] = dy(b.vel.y);
+  out[k++] = static_cast<float>(b.vel.z * 0.1);
   const int owner = match_.owner_team();
-  o[k++] = owner == -1 ? 1.0f : 0.0f;
-  o[k++] = owner == 0 ? 1.0f : 0.0f;
-  o[k++] = owner == 1 ? 1.0f : 0.0f;
-  for (int j = 0; j < football::kNumLeft; ++j) o[k++] = (j >= 1 && j <= 3) ? 1.0f : 0.0f;
+  out[k++] = owner == -1 ? 1.0f : 0.0f;
+  out[k++] = owner == 0 ? 1.0f : 0.0f;
+  out[k++] = owner == 1 ? 1.0f : 0.0f;
+  for (int j = 0; j < football::kNumLeft; ++j) out[k++] = (j >= 1 && j <= 3) ? 1.0f : 0.0f;
 }
 
 void FootballEnv::observations(std::span<float> out) const {
@@ -256,35 +259,8 @@ void FootballEnv::state(std::span<float> out) const {
     m.append(std::to_string(out.size())).append(" floats, need 37");
     throw std::invalid_argument(m);
   }
-  std::size_t k = 0;
-  for (int j = 0; j < football::kNumLeft; ++j) {
-    out[k++] = ox(match_.player(j).pos.x);
-    out[k++] = oy(match_.player(j).pos.y);
-  }
-  for (int j = 0; j < football::kNumLeft; ++j) {
-    out[k++] = dx(match_.player(j).vel.x);
-    out[k++] = dy(match_.player(j).vel.y);
-  }
-  for (int j = football::kNumLeft; j < football::kNumPlayers; ++j) {
-    out[k++] = ox(match_.player(j).pos.x);
-    out[k++] = oy(match_.player(j).pos.y);
-  }
-  for (int j = football::kNumLeft; j < football::kNumPlayers; ++j) {
-    out[k++] = dx(match_.player(j).vel.x);
-    out[k++] = dy(match_.player(j).vel.y);
-  }
-  const football::BallState& b = match_.ball();
-  out[k++] = ox(b.pos.x);
-  out[k++] = oy(b.pos.y);
-  out[k++] = static_cast<float>(b.pos.z);
-  out[k++] = dx(b.vel.x);
-  out[k++] = dy(b.vel.y);
-  out[k++] = static_cast<float>(b.vel.z * 0.1);
-  const int owner = match_.owner_team();
-  out[k++] = owner == -1 ? 1.0f : 0.0f;
-  out[k++] = owner == 0 ? 1.0f : 0.0f;
-  out[k++] = owner == 1 ? 1.0f : 0.0f;
-  for (int j = 0; j < football::kNumLeft; ++j) out[k++] = (j >= 1 && j <= 3) ? 1.0f : 0.0f;
+  // The observation's layout seen from the origin (x - 0 is x to the bit), all left players.
+  fill_frame(out, 0, 0.0f, 0.0f, -1);
 }
 
 void FootballEnv::avail_actions(std::span<std::uint8_t> out) const {

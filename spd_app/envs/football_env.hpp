@@ -94,6 +94,9 @@ class FootballEnv final : public MultiAgentEnv {
  private:
   void start(const FootballLayout& layout);
   void fill_obs(int agent, std::span<float> out) const;
+  // From the left players' positions on, the observation and the state are one layout:
+  // positions relative to (rx, ry), the left players but `skip`, from out[k] on.
+  void fill_frame(std::span<float> out, std::size_t k, float rx, float ry, int skip) const;
 
   FootballConfig config_;
   FootballScenario scenario_;

@@ -1,11 +1,14 @@
 #pragma once
 // Football engine, part 3: one match of academy_3_vs_1_with_keeper — the players, the ball, the
 // agents' controllers, kicks, possession, contests, goals and out of play, advanced in 10 ms
-// frames (docs/football.md, "What is modelled" §4.2, 5, 8-11, 13). The built-in AI (§12) is in
-// football_ai.cpp. Match indices: 0-3 the left team (0 its keeper), 4 the right keeper, 5 the
+// frames (docs/football.md, "What is modelled" §4.2, 5, 8-11, 13). Its members are defined in
+// football_match.cpp (setup, controllers, frame loop), football_kicks.cpp (kicks, tackles,
+// slides), football_contact.cpp (touches, collisions, goals, out of play) and football_ai.cpp
+// (the built-in AI, §12). Match indices: 0-3 the left team (0 its keeper), 4 the right keeper, 5 the
 // right centre-back. Internal frame: metres, the left team attacks +x.
 #include <array>
 #include <cstdint>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -19,6 +22,8 @@ inline constexpr int kNumLeft = 4;
 inline constexpr int kRightKeeper = 4;
 inline constexpr int kRightCentreBack = 5;
 inline constexpr int kNumActions = 19;
+inline constexpr double kPi = std::numbers::pi;
+inline constexpr double kNoDoubleTouch = 0.6;  // s: no reach right after one's own touch (10.2)
 
 // gfootball game_mode values.
 enum class GameMode : int { Normal = 0, KickOff = 1, GoalKick = 2, FreeKick = 3, Corner = 4,
@@ -115,6 +120,9 @@ class Match {
   void update_owner();
   void check_goal_and_out(Vec3 prev);
   void stop_play(StopReason why);
+  // Player i controls the ball from now on, at his feet or (a keeper) in his hands: his touch,
+  // not a pass or shot.
+  void take_ball(int i, bool hands);
   void release_ball(int toucher, Vec3 vel, bool intentional);
   int choose_receiver(int kicker, Vec2 u, double input_power) const;
   // Earliest predicted ball position reachable by player i, and when.

@@ -43,14 +43,11 @@ MpeTagConfig simple_tag_v2_preset() {
 }
 
 MpeTagConfig spd_tag_preset() {
-  MpeTagConfig c;
-  c.num_predators = 3;
-  c.num_prey = 1;
+  // The SPD code's variant of simple_tag_v2: the same teams, all of them the learner's.
+  MpeTagConfig c = simple_tag_v2_preset();
   c.num_landmarks = 1;
   c.episode_limit = 50;
   c.observe_velocities = false;
-  c.prey_control = PreyControl::Learner;
-  c.prey_keeps_learner_slot = false;
   return c;
 }
 

@@ -47,6 +47,33 @@ FootballLayout shooter_layout(double x, double y) {
   return l;
 }
 
+// The last step's result and the number of steps when every agent idles until the episode ends.
+struct IdleRun {
+  StepResult last;
+  int steps = 0;
+};
+
+IdleRun idle_to_end(FootballEnv& env) {
+  IdleRun run;
+  while (!run.last.terminated) {
+    run.last = act(env, kIdle);
+    ++run.steps;
+  }
+  return run;
+}
+
+// Player 1 shoots from 40 m with the keeper parked 30 m off the goal; the ball is followed
+// until the episode ends (40 steps at the most).
+StepResult shoot_at_empty_goal(FootballEnv& env) {
+  FootballLayout l = shooter_layout(40.0, 0.0);
+  l.players[kRightKeeper] = {40.0, 30.0};
+  env.reset_to(l);
+  act(env, kIdle);
+  StepResult r = act(env, kShot);
+  for (int steps = 2; !r.terminated && steps < 40; ++steps) r = act(env, kIdle);
+  return r;
+}
+
 }  // namespace
 
 TEST_CASE("football: config validation and map-style table") {
@@ -314,16 +341,7 @@ TEST_CASE("football: one-step short pass from the start reaches a wide CM (check
 TEST_CASE("football: shots — empty goal scores, wide ends, keeper catch ends without reward") {
   SUBCASE("empty goal: +100, won, done") {
     FootballEnv env(style(0), 4);
-    FootballLayout l = shooter_layout(40.0, 0.0);
-    l.players[kRightKeeper] = {40.0, 30.0};
-    env.reset_to(l);
-    act(env, kIdle);
-    StepResult r = act(env, kShot);
-    int steps = 2;
-    while (!r.terminated && steps < 40) {
-      r = act(env, kIdle);
-      ++steps;
-    }
+    const StepResult r = shoot_at_empty_goal(env);
     CHECK(r.terminated);
     CHECK(r.reward == 100.0f);
     CHECK(r.won);
@@ -334,12 +352,7 @@ TEST_CASE("football: shots — empty goal scores, wide ends, keeper catch ends w
   }
   SUBCASE("map_style 7 pays 10") {
     FootballEnv env(style(7), 4);
-    FootballLayout l = shooter_layout(40.0, 0.0);
-    l.players[kRightKeeper] = {40.0, 30.0};
-    env.reset_to(l);
-    act(env, kIdle);
-    StepResult r = act(env, kShot);
-    while (!r.terminated) r = act(env, kIdle);
+    const StepResult r = shoot_at_empty_goal(env);
     CHECK(r.reward == 10.0f);
     CHECK(r.won);
   }
@@ -431,12 +444,7 @@ TEST_CASE("football: half-court rule, time limit, game duration") {
   }
   SUBCASE("150-step limit is the only truncation") {
     FootballEnv env(style(6), 1);
-    StepResult r{};
-    int steps = 0;
-    while (!r.terminated) {
-      r = act(env, kIdle);
-      ++steps;
-    }
+    const auto [r, steps] = idle_to_end(env);
     CHECK(steps == 150);
     CHECK(r.time_limit);
     CHECK(r.reward == -1.0f);
@@ -447,12 +455,7 @@ TEST_CASE("football: half-court rule, time limit, game duration") {
     FootballConfig c = style(6);
     c.episode_limit = 1000;
     FootballEnv env(c, 1);
-    StepResult r{};
-    int steps = 0;
-    while (!r.terminated) {
-      r = act(env, kIdle);
-      ++steps;
-    }
+    const auto [r, steps] = idle_to_end(env);
     CHECK(steps == 401);
     CHECK(env.end_reason() == FootballEnd::GameDuration);
     CHECK_FALSE(r.time_limit);

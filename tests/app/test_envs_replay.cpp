@@ -254,26 +254,25 @@ TEST_CASE("envs: replay bad input names the file, the place and the problem") {
   e = error_of(R"({"agents": [{"pos": [0, 0], "vel": [0, 0]}], "landmarks": []})", "0\n");
   CHECK(contains(e, "at least 2 agents"));
 
-  e = error_of(kGoldenState, "2,1,4,3\n2,1,7,3\n");
-  CHECK(contains(e, "ACTIONS.csv"));
-  CHECK(contains(e, "line 2 (step 2), column 3"));
-  CHECK(contains(e, "action 7 is outside 0..4"));
-  e = error_of(kGoldenState, "2,1,4,3\n\n2,1,-1,3\n");
-  CHECK(contains(e, "line 3 (step 2), column 3"));
-  e = error_of(kGoldenState, "header_a,b,c,d\n2,1,4\n");
-  CHECK(contains(e, "line 2 (step 1): expected 4 actions (one per agent), got 3"));
-  e = error_of(kGoldenState, "2,1,4,3,0\n");
-  CHECK(contains(e, "line 1 (step 1): expected 4 actions"));
-  e = error_of(kGoldenState, "2,1,x,3\n");
-  CHECK(contains(e, "column 3: 'x' is not an integer action"));
-  e = error_of(kGoldenState, "2,1,2.5,3\n");
-  CHECK(contains(e, "'2.5' is not an integer action"));
-  e = error_of(kGoldenState, "2,,4,3\n");
-  CHECK(contains(e, "column 2: '' is not an integer action"));
-  e = error_of(kGoldenState, "a,b,c\n2,1,4,3\n");
-  CHECK(contains(e, "line 1: the header names 3 columns"));
-  e = error_of(kGoldenState, "2,1,4,3\na,b,c,d\n");  // a header only as the first line
-  CHECK(contains(e, "line 2 (step 2), column 1: 'a' is not an integer action"));
+  // ACTIONS.csv problems against the golden state: the input, and a part of its message.
+  const struct { const char* actions; const char* message; } bad_actions[] = {
+      {"2,1,4,3\n2,1,7,3\n", "ACTIONS.csv"},
+      {"2,1,4,3\n2,1,7,3\n", "line 2 (step 2), column 3"},
+      {"2,1,4,3\n2,1,7,3\n", "action 7 is outside 0..4"},
+      {"2,1,4,3\n\n2,1,-1,3\n", "line 3 (step 2), column 3"},
+      {"header_a,b,c,d\n2,1,4\n", "line 2 (step 1): expected 4 actions (one per agent), got 3"},
+      {"2,1,4,3,0\n", "line 1 (step 1): expected 4 actions"},
+      {"2,1,x,3\n", "column 3: 'x' is not an integer action"},
+      {"2,1,2.5,3\n", "'2.5' is not an integer action"},
+      {"2,,4,3\n", "column 2: '' is not an integer action"},
+      {"a,b,c\n2,1,4,3\n", "line 1: the header names 3 columns"},
+      // A header only as the first line.
+      {"2,1,4,3\na,b,c,d\n", "line 2 (step 2), column 1: 'a' is not an integer action"},
+  };
+  for (const auto& c : bad_actions) {
+    CAPTURE(c.actions);
+    CHECK(contains(error_of(kGoldenState, c.actions), c.message));
+  }
 
   e = error_of(kGoldenState, ok_actions, 4);
   CHECK(contains(e, "STATE.json"));
