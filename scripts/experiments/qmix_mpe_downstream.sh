@@ -8,11 +8,11 @@
 #   scripts/experiments/qmix_mpe_downstream.sh [BUILD_DIR] [OUT_DIR]
 # Defaults: build/release, runs/qmix_mpe_downstream. Writes the figure to docs/results/.
 set -eu
-cd "$(dirname "$0")/../.."
+# shellcheck source=scripts/experiments/lib.sh
+. "$(dirname "$0")/lib.sh"
 build="${1:-build/release}"
 out="${2:-runs/qmix_mpe_downstream}"
-app="$build/spd_app/spd_app"
-[ -x "$app" ] || { echo "qmix_mpe_downstream.sh: $app not found; run scripts/build.sh first" >&2; exit 2; }
+experiment_app qmix_mpe_downstream.sh "$build"
 mkdir -p "$out" docs/results
 for seed in 1 2 3; do
   dir="$out/seed$seed"

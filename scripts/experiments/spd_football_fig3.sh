@@ -17,14 +17,14 @@
 #   scripts/experiments/spd_football_fig3.sh [BUILD_DIR] [OUT_DIR] [PRETRAIN_T] [FINETUNE_T] [RESULTS_DIR]
 # A smoke test: ... build/release /tmp/f 3000 3000 /tmp/f/results
 set -eu
-cd "$(dirname "$0")/../.."
+# shellcheck source=scripts/experiments/lib.sh
+. "$(dirname "$0")/lib.sh"
 build="${1:-build/release}"
 out="${2:-runs/spd_football}"
 pre_t="${3:-200000}"
 ft_t="${4:-100000}"
 res="${5:-docs/results/spd_football}"
-app="$build/spd_app/spd_app"
-[ -x "$app" ] || { echo "spd_football_fig3.sh: $app not found; run scripts/build.sh first" >&2; exit 2; }
+experiment_app spd_football_fig3.sh "$build"
 mkdir -p "$out" "$res"
 judge=$((ft_t * 3 / 10))
 anneal=$((ft_t / 2))
@@ -36,9 +36,10 @@ run.checkpoint_interval=50000 qmix.epsilon_anneal_time=$anneal finetune.judge_t=
 
 # 1. Pretraining (name algorithm seed).
 printf 'pre_spd spd 1\npre_diayn diayn 1\npre_wurl wurl 1\n' > "$out/pretrain_jobs.txt"
-# shellcheck disable=SC2086
-SPD_ENV=football xargs -P 2 -L 1 sh -c 'exec scripts/experiments/pretrain_one.sh "$0" "$1" "$2" "$3" "$4" '"$pre_common" \
-  "$app" "$out" < "$out/pretrain_jobs.txt"
+# Only pretrain_one.sh reads SPD_ENV.
+SPD_ENV=football
+export SPD_ENV
+pretrain_jobs "$app" "$out" 2 "$out/pretrain_jobs.txt" "$pre_common"
 
 # 2. Fine-tuning (name seed options).
 tasks="half_fixed:0 half_random:1 full_court:4 pc_ok:3"
@@ -52,9 +53,7 @@ for seed in 1 2 3; do
     echo "${name}_scratch_s$seed $seed --env football --map-style $style" >> "$out/finetune_jobs.txt"
   done
 done
-# shellcheck disable=SC2086
-xargs -P 2 -L 1 sh -c 'n=$0 s=$1; shift; exec scripts/experiments/finetune_one.sh "'"$app"'" "'"$out"'" "$n" "$s" "$@" '"$ft_common" \
-  < "$out/finetune_jobs.txt"
+finetune_jobs "$app" "$out" "$out/finetune_jobs.txt" "$ft_common"
 
 # 3. Figures: the win-rate curves (mean over seeds) per task, the final win rates, the skills.
 for task in $tasks; do

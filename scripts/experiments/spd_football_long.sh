@@ -12,13 +12,13 @@
 # of 32 episodes every 25k steps. Two runs at a time, one thread each, each resumable.
 #   scripts/experiments/spd_football_long.sh [BUILD_DIR] [OUT_DIR] [T] [RESULTS_DIR]
 set -eu
-cd "$(dirname "$0")/../.."
+# shellcheck source=scripts/experiments/lib.sh
+. "$(dirname "$0")/lib.sh"
 build="${1:-build/release}"
 out="${2:-runs/spd_football}"
 t="${3:-1500000}"
 res="${4:-docs/results/spd_football}"
-app="$build/spd_app/spd_app"
-[ -x "$app" ] || { echo "spd_football_long.sh: $app not found; run scripts/build.sh first" >&2; exit 2; }
+experiment_app spd_football_long.sh "$build"
 [ -f "$out/pre_spd/config.toml" ] || { echo "spd_football_long.sh: $out/pre_spd missing; run spd_football_fig3.sh first" >&2; exit 2; }
 mkdir -p "$res"
 # shellcheck disable=SC2086
@@ -34,9 +34,7 @@ for seed in 1 2 3; do
 done
 echo "long15_pc_ok_spdagent_s1 1 --from $out/pre_spd finetune.load_mixer=false finetune.load_optim=false" >> "$out/long15_jobs.txt"
 echo "long15_pc_ok_untrained_s1 1 --from $out/pre_untrained" >> "$out/long15_jobs.txt"
-# shellcheck disable=SC2086
-xargs -P 2 -L 1 sh -c 'n=$0 s=$1; shift; exec scripts/experiments/finetune_one.sh "'"$app"'" "'"$out"'" "$n" "$s" "$@" '"$common" \
-  < "$out/long15_jobs.txt"
+finetune_jobs "$app" "$out" "$out/long15_jobs.txt" "$common"
 
 args=""
 for init in spd scratch; do

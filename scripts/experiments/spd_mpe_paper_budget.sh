@@ -8,20 +8,18 @@
 # Defaults: build/release, runs/spd_mpe_4m, 2, 1, "spd diayn wurl". Evaluate afterwards with
 #   spd_app evaluate OUT_DIR/spd_s1 OUT_DIR/diayn_s1 OUT_DIR/wurl_s1 --gw-numerics reference
 set -eu
-cd "$(dirname "$0")/../.."
+# shellcheck source=scripts/experiments/lib.sh
+. "$(dirname "$0")/lib.sh"
 build="${1:-build/release}"
 out="${2:-runs/spd_mpe_4m}"
 parallel="${3:-2}"
 seed="${4:-1}"
 methods="${5:-spd diayn wurl}"
-app="$build/spd_app/spd_app"
-[ -x "$app" ] || { echo "spd_mpe_paper_budget.sh: $app not found; run scripts/build.sh first" >&2; exit 2; }
+experiment_app spd_mpe_paper_budget.sh "$build"
 mkdir -p "$out"
 common="--config configs/mpe_pretrain_paper.toml run.threads=1 run.checkpoint_interval=200000 \
 qmix.rnn_hidden_dim=64 qmix.batch_size=32"
 jobs="$out/jobs.txt"
 : > "$jobs"
 for m in $methods; do echo "${m}_s$seed $m $seed" >> "$jobs"; done
-# shellcheck disable=SC2086
-xargs -P "$parallel" -L 1 sh -c 'a=$0 o=$1 n=$2 al=$3 se=$4; shift 4
-  exec scripts/experiments/pretrain_one.sh "$a" "$o" "$n" "$al" "$se" '"$common"' "$@"' "$app" "$out" < "$jobs"
+pretrain_jobs "$app" "$out" "$parallel" "$jobs" "$common"

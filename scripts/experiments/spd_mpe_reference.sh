@@ -13,12 +13,12 @@
 # Defaults: build/release, runs/spd_mpe_ref, 300000, docs/results/spd_mpe_ref, none.
 # A smoke test: ... /tmp/x 6000 /tmp/x/results "--episodes 4 --dsp-repeats 2".
 set -eu
-cd "$(dirname "$0")/../.."
+# shellcheck source=scripts/experiments/lib.sh
+. "$(dirname "$0")/lib.sh"
 build="${1:-build/release}"
 out="${2:-runs/spd_mpe_ref}"
 tmax="${3:-300000}"
-app="$build/spd_app/spd_app"
-[ -x "$app" ] || { echo "spd_mpe_reference.sh: $app not found; run scripts/build.sh first" >&2; exit 2; }
+experiment_app spd_mpe_reference.sh "$build"
 res="${4:-docs/results/spd_mpe_ref}"
 eval_opts="${5:-}"
 mkdir -p "$out" "$res"
@@ -48,9 +48,7 @@ for seed in 2 3; do
   echo "abl_sparse_s$seed spd $seed $ref url.sparse_return=true" >> "$jobs"
 done
 
-# shellcheck disable=SC2086
-xargs -P 2 -L 1 sh -c 'a=$0 o=$1 n=$2 al=$3 se=$4; shift 4
-  exec scripts/experiments/pretrain_one.sh "$a" "$o" "$n" "$al" "$se" '"$common"' "$@"' "$app" "$out" < "$jobs"
+pretrain_jobs "$app" "$out" 2 "$jobs" "$common"
 
 # Table 1 of the reference pipeline: d_sp with the reference's numerics (Safe beside it).
 # shellcheck disable=SC2086

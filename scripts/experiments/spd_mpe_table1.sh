@@ -12,12 +12,12 @@
 # Defaults: build/release, runs/spd_mpe, 300000, docs/results/spd_mpe, none (the reference's
 # evaluation sizes). A smoke test: ... /tmp/x 6000 /tmp/x/results "--episodes 4 --dsp-repeats 2".
 set -eu
-cd "$(dirname "$0")/../.."
+# shellcheck source=scripts/experiments/lib.sh
+. "$(dirname "$0")/lib.sh"
 build="${1:-build/release}"
 out="${2:-runs/spd_mpe}"
 tmax="${3:-300000}"
-app="$build/spd_app/spd_app"
-[ -x "$app" ] || { echo "spd_mpe_table1.sh: $app not found; run scripts/build.sh first" >&2; exit 2; }
+experiment_app spd_mpe_table1.sh "$build"
 res="${4:-docs/results/spd_mpe}"
 eval_opts="${5:-}"
 mkdir -p "$out" "$res"
@@ -39,9 +39,7 @@ echo "abl_nomatch spd 1 url.skills=10 url.no_match=true" >> "$jobs"
 echo "abl_suboptimal spd 1 url.skills=10 url.suboptimal_outer_iterations=25" >> "$jobs"
 
 # Two runs at a time (each line of jobs.txt: name algorithm seed [overrides]).
-# shellcheck disable=SC2086
-xargs -P 2 -L 1 sh -c 'a=$0 o=$1 n=$2 al=$3 se=$4; shift 4
-  exec scripts/experiments/pretrain_one.sh "$a" "$o" "$n" "$al" "$se" '"$common"' "$@"' "$app" "$out" < "$jobs"
+pretrain_jobs "$app" "$out" 2 "$jobs" "$common"
 
 # Table 1: DSR and normalised d_sp over the 3 seeds of each method.
 # shellcheck disable=SC2086
