@@ -186,9 +186,32 @@ def test_qmix_downstream_table():
 
 METHODS = {"SPD": "spd", "DIAYN": "diayn", "WURL": "wurl"}
 
+# The report field behind each MPE table column that prints one (the tables word some columns
+# differently); collapsed pairs are printed in per cent.
+REPORT_FIELDS = {
+    "DSR": "dsr", "DSR (reference score)": "dsr",
+    "held-out accuracy": "heldout_accuracy", "held-out accuracy (ours)": "heldout_accuracy",
+    "d_sp": "d_sp",
+    "d_sp (reference numerics)": "d_sp_numerics_reference",
+    "d_sp (Safe, same draws)": "d_sp_numerics_safe",
+    "collapsed pairs": "collapsed_share",
+    "mean node distance": "mean_edge",
+    "scale-free d_sp": "d_sp_scale_free",
+}
 
-def _method_table(t, report, columns):
-    """Rows SPD / DIAYN / WURL of `report`; columns {header: run -> value}, plus
+
+def report_value(run, column):
+    value = run[REPORT_FIELDS[column]]
+    return 100.0 * value if column == "collapsed pairs" else value
+
+
+def report_columns(t):
+    """The columns of t that REPORT_FIELDS knows, in the table's order."""
+    return [c for c in t.columns if c in REPORT_FIELDS]
+
+
+def _method_table(t, report):
+    """Rows SPD / DIAYN / WURL of `report`: every column of report_columns(t), then
     'normalised d_sp' (each run's d_sp over the largest method mean) when present."""
     t.same_rows([r[0] for r in t.rows], list(METHODS))
     runs = {name: runs_of(report, algorithm=alg) for name, alg in METHODS.items()}
@@ -198,9 +221,8 @@ def _method_table(t, report, columns):
         if row[0] not in runs:
             continue
         rs = runs[row[0]]
-        for column, get in columns.items():
-            scale = 100.0 if column == "collapsed pairs" else 1.0
-            t.numbers(row, column, stat([get(r) for r in rs], scale), src)
+        for column in report_columns(t):
+            t.numbers(row, column, stat([report_value(r, column) for r in rs]), src)
         if "normalised d_sp" in t.columns:
             t.numbers(row, "normalised d_sp", stat([r["d_sp"] / ref for r in rs]),
                       f"{src}, divided by the largest method mean {ref:.4g}")
@@ -210,13 +232,7 @@ def test_table1_reduced_budget():
     t = Table("SPD vs DIAYN vs WURL, Table 1 at a reduced budget (Safe numerics)",
               "| method | DSR (reference score) | held-out accuracy (ours) | d_sp | normalised d_sp "
               "| mean node distance | scale-free d_sp |")
-    _method_table(t, "spd_mpe/table1.json", {
-        "DSR (reference score)": lambda r: r["dsr"],
-        "held-out accuracy (ours)": lambda r: r["heldout_accuracy"],
-        "d_sp": lambda r: r["d_sp"],
-        "mean node distance": lambda r: r["mean_edge"],
-        "scale-free d_sp": lambda r: r["d_sp_scale_free"],
-    })
+    _method_table(t, "spd_mpe/table1.json")
     t.check()
 
 
@@ -224,15 +240,7 @@ def test_table1_reference_pipeline():
     t = Table("Table 1 as the reference computes them",
               "| method | DSR | held-out accuracy | d_sp (reference numerics) | normalised d_sp | paper "
               "| d_sp (Safe, same draws) | collapsed pairs | mean node distance | scale-free d_sp |")
-    _method_table(t, "spd_mpe_ref/table1.json", {
-        "DSR": lambda r: r["dsr"],
-        "held-out accuracy": lambda r: r["heldout_accuracy"],
-        "d_sp (reference numerics)": lambda r: r["d_sp_numerics_reference"],
-        "d_sp (Safe, same draws)": lambda r: r["d_sp_numerics_safe"],
-        "collapsed pairs": lambda r: r["collapsed_share"],
-        "mean node distance": lambda r: r["mean_edge"],
-        "scale-free d_sp": lambda r: r["d_sp_scale_free"],
-    })
+    _method_table(t, "spd_mpe_ref/table1.json")
     t.check()
 
 
@@ -291,10 +299,8 @@ def test_fig2_ablations_safe():
             continue
         rs = runs_of(report, label=label)
         src = f"docs/results/{report}"
-        for column, key in [("DSR", "dsr"), ("held-out accuracy", "heldout_accuracy"),
-                            ("d_sp", "d_sp"), ("mean node distance", "mean_edge"),
-                            ("scale-free d_sp", "d_sp_scale_free")]:
-            t.numbers(row, column, stat(values(rs, key)), src)
+        for column in report_columns(t):
+            t.numbers(row, column, stat([report_value(r, column) for r in rs]), src)
     t.check()
 
 
@@ -358,14 +364,8 @@ def test_table1_paper_budget():
         rs = [r for r in runs_of(report, algorithm=alg) if r["seed"] == seed]
         src = f"docs/results/{report}, seed {seed}"
         assert len(rs) == 1, f"{src}: {len(rs)} runs"
-        for column, get in [("DSR", lambda r: r["dsr"]),
-                            ("held-out accuracy", lambda r: r["heldout_accuracy"]),
-                            ("d_sp (reference numerics)", lambda r: r["d_sp_numerics_reference"]),
-                            ("d_sp (Safe, same draws)", lambda r: r["d_sp_numerics_safe"]),
-                            ("collapsed pairs", lambda r: 100.0 * r["collapsed_share"]),
-                            ("mean node distance", lambda r: r["mean_edge"]),
-                            ("scale-free d_sp", lambda r: r["d_sp_scale_free"])]:
-            t.numbers(row, column, [get(rs[0])], src)
+        for column in report_columns(t):
+            t.numbers(row, column, [report_value(rs[0], column)], src)
     t.check()
 
 
