@@ -1,5 +1,4 @@
 // Validation and resolution of AppConfig: which source wins, and what a valid run is.
-#include "common/validity.hpp"
 #include "cli/config.hpp"
 
 #include <algorithm>
@@ -32,9 +31,6 @@ bool is_name_char(char c) {
 
 }  // namespace
 
-bool RunConfig::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
-void RunConfig::validate() const { throw_if_problem(first_problem()); }
-
 std::string RunConfig::first_problem() const {
   // The name becomes a directory under runs/: one path component, nothing a shell or another
   // file system would have trouble with.
@@ -52,9 +48,6 @@ std::string RunConfig::first_problem() const {
   return {};
 }
 
-bool AppConfig::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
-void AppConfig::validate() const { throw_if_problem(first_problem()); }
-
 std::string AppConfig::first_problem() const {
   if (std::string m; !run.is_valid(&m)) return m;
   if (env.name != "mpe_tag" && env.name != "football")
@@ -62,8 +55,8 @@ std::string AppConfig::first_problem() const {
   const auto& presets = preset_names();
   if (std::find(presets.begin(), presets.end(), env.preset) == presets.end())
     return "env.preset must be one of simple_tag_v2, spd, spd_downstream (got '" + env.preset + "')";
-  if (std::string m = mpe.validate(); !m.empty()) return with_section("mpe", m);
-  if (std::string m = football.validate(); !m.empty()) return with_section("football", m);
+  if (std::string m; !mpe.is_valid(&m)) return with_section("mpe", m);
+  if (std::string m; !football.is_valid(&m)) return with_section("football", m);
   if (std::string m; !qmix.is_valid(&m)) return with_section("qmix", m);
   if (std::string m; !url.is_valid(&m)) return with_section("url", m);
   if (std::string m; !finetune.is_valid(&m)) return with_section("finetune", m);

@@ -15,6 +15,7 @@
 #include <variant>
 #include <vector>
 
+#include "common/validity.hpp"
 #include "cli/errors.hpp"
 #include "envs/football_config.hpp"
 #include "envs/mpe_config.hpp"
@@ -24,7 +25,7 @@
 
 namespace spd::cli {
 
-struct RunConfig {
+struct RunConfig : Validated<RunConfig> {
   std::string name;                     // run directory name under runs/ (empty: env-algo-time)
   std::uint64_t seed = 1;
   long long t_max = 200000;             // environment steps to train for
@@ -34,12 +35,9 @@ struct RunConfig {
   long long checkpoint_interval = 50000;
   int keep_checkpoints = 2;             // newest checkpoints kept; older ones are deleted
   int threads = 0;                      // 0 = all cores
-  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
-  // throws std::invalid_argument with it.
-  bool is_valid(std::string* why = nullptr) const;
-  void validate() const;
 
  private:
+  friend Validated;  // is_valid() and validate() (common/validity.hpp)
   std::string first_problem() const;
 };
 
@@ -48,7 +46,7 @@ struct EnvSelection {
   std::string preset = "spd_downstream";  // simple_tag_v2 | spd | spd_downstream
 };
 
-struct AppConfig {
+struct AppConfig : Validated<AppConfig> {
   RunConfig run;
   EnvSelection env;
   // Initialised from the default preset so that AppConfig{} is already what resolution gives.
@@ -57,12 +55,9 @@ struct AppConfig {
   marl::QmixConfig qmix;
   url::UrlConfig url;  // unsupervised pretraining (the pretrain and evaluate commands)
   url::FinetuneConfig finetune;  // downstream fine-tuning from pretrained skills (finetune)
-  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
-  // throws std::invalid_argument with it.
-  bool is_valid(std::string* why = nullptr) const;
-  void validate() const;
 
  private:
+  friend Validated;  // is_valid() and validate() (common/validity.hpp)
   std::string first_problem() const;
 };
 

@@ -3,21 +3,24 @@
 // libgwot's options follow (docs/conventions.md, "Options, results, status"):
 //   bool is_valid(std::string* why = nullptr) const;  false, with the first problem in *why
 //   void validate() const;                            throws std::invalid_argument with it
-// A struct finds its first problem in a private `std::string first_problem() const` (empty when
-// valid; the message names the field or key) and defines the two through these functions.
+// A struct derives from Validated<itself> and finds its first problem in a private
+//   friend Validated;  std::string first_problem() const;  // empty when valid; names the field
 #include <stdexcept>
 #include <string>
 
 namespace spd {
 
-inline bool valid_unless(const std::string& problem, std::string* why) {
-  if (problem.empty()) return true;
-  if (why) *why = problem;
-  return false;
-}
-
-inline void throw_if_problem(const std::string& problem) {
-  if (!problem.empty()) throw std::invalid_argument(problem);
-}
+template <class Derived>
+struct Validated {
+  bool is_valid(std::string* why = nullptr) const {
+    const std::string problem = static_cast<const Derived&>(*this).first_problem();
+    if (problem.empty()) return true;
+    if (why) *why = problem;
+    return false;
+  }
+  void validate() const {
+    if (std::string why; !is_valid(&why)) throw std::invalid_argument(why);
+  }
+};
 
 }  // namespace spd

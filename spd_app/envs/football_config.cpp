@@ -16,7 +16,7 @@ std::string bad(const char* field, const char* rule, const std::string& got) {
 
 }  // namespace
 
-std::string FootballConfig::validate() const {
+std::string FootballConfig::first_problem() const {
   if (map_style < 0 || map_style > 7) return bad("map_style", "in 0..7", std::to_string(map_style));
   if (episode_limit < 1) return bad("episode_limit", ">= 1", std::to_string(episode_limit));
   if (game_duration < 1) return bad("game_duration", ">= 1", std::to_string(game_duration));

@@ -1,13 +1,15 @@
 #pragma once
 // Configuration of the football environment: GRF's academy_3_vs_1_with_keeper as wrapped by SPD
 // (docs/reference-code.md, "Football wrapper"), with SPD's "map styles" selecting the court, the
-// random start box and whether a possession change ends the episode. Plain data; validate() names
+// random start box and whether a possession change ends the episode. Plain data; is_valid() / validate() name
 // the first invalid field. See docs/football.md.
 #include <string>
 
+#include "common/validity.hpp"
+
 namespace spd::envs {
 
-struct FootballConfig {
+struct FootballConfig : Validated<FootballConfig> {
   int map_style = 6;             // SPD's map_style 0-7 (the yaml default 6: full court, random, pc ok)
   int episode_limit = 150;       // SPD/CDS wrapper time limit in env steps (100 ms each)
   int game_duration = 400;       // GRF scenario game_duration (engine steps; 401 agent steps at most)
@@ -15,7 +17,10 @@ struct FootballConfig {
   double left_difficulty = 1.0;  // GRF default left_team_difficulty (our keeper's AI, our stats)
   double win_reward = 100.0;     // reward of a step where the left team scores (map_style 7: x0.1)
   double end_reward = -1.0;      // reward of any other terminal step (SPD: -int(done))
-  std::string validate() const;  // empty when valid, else a message naming the field
+
+ private:
+  friend Validated;  // is_valid() and validate() (common/validity.hpp)
+  std::string first_problem() const;
 };
 
 // What a map style selects (SPD's wrapper -> scenario_cfg; docs/football.md, "Map styles").

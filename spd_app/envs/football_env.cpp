@@ -15,8 +15,7 @@ using football::Vec3;
 namespace {
 
 const FootballConfig& validated(const FootballConfig& config) {
-  const std::string why = config.validate();
-  if (!why.empty()) throw std::invalid_argument(why);
+  config.validate();
   return config;
 }
 

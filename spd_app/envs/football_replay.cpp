@@ -62,10 +62,7 @@ std::string replay_football_csv(std::string_view actions_csv, int map_style, std
   const auto actions = parse_football_actions_csv(actions_csv, source);
   FootballConfig cfg;
   cfg.map_style = map_style;
-  {
-    const std::string why = cfg.validate();
-    if (!why.empty()) throw std::runtime_error(why);
-  }
+  if (std::string why; !cfg.is_valid(&why)) throw std::runtime_error(why);
   FootballEnv env(cfg, seed);
   std::string out = "step,reward,done,end,ball_owned_team,game_mode,ball_x,ball_y,ball_z";
   for (int j = 0; j < 4; ++j) {

@@ -6,7 +6,7 @@
 
 namespace spd::envs {
 
-std::string MpeTagConfig::validate() const {
+std::string MpeTagConfig::first_problem() const {
   const auto bad = [](const char* field, const std::string& rule, long long got) {
     return std::string("MpeTagConfig: ") + field + " must be " + rule + " (got " +
            std::to_string(got) + ")";

@@ -1,7 +1,9 @@
 #pragma once
 // Configuration of the MPE predator-prey world (PettingZoo 1.17 simple_tag physics).
-// Plain data; presets build the named variants, validate() names the first invalid field.
+// Plain data; presets build the named variants, is_valid() / validate() name the first invalid field.
 #include <string>
+
+#include "common/validity.hpp"
 
 namespace spd::envs {
 
@@ -11,7 +13,7 @@ enum class PreyControl {
   Scripted  // the prey flees from the nearest predator (a simple built-in heuristic)
 };
 
-struct MpeTagConfig {
+struct MpeTagConfig : Validated<MpeTagConfig> {
   int num_predators = 3;             // PettingZoo's adversaries, world order first
   int num_prey = 1;                  // PettingZoo's good agents, after the predators
   int num_landmarks = 2;             // PettingZoo's obstacles
@@ -22,7 +24,10 @@ struct MpeTagConfig {
   // does downstream: the team has predators + prey agents, and the learner's action for the prey
   // slot is replaced before the world steps. Off: the learner controls only the predators.
   bool prey_keeps_learner_slot = false;
-  std::string validate() const;  // empty when valid, else a message naming the field
+
+ private:
+  friend Validated;  // is_valid() and validate() (common/validity.hpp)
+  std::string first_problem() const;
 };
 
 // PettingZoo simple_tag_v2 defaults: 3 predators, 1 prey, 2 landmarks, 25 steps, velocities.

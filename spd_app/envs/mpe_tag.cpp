@@ -135,8 +135,7 @@ int tag_flee_action(const MpeWorld& world, int num_predators, int prey) {
 namespace {
 
 const MpeTagConfig& validated(const MpeTagConfig& config) {
-  const std::string why = config.validate();
-  if (!why.empty()) throw std::invalid_argument(why);
+  config.validate();
   return config;
 }
 

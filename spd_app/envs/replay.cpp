@@ -196,7 +196,7 @@ MpeTrace replay_mpe(const MpeStartState& start, const std::vector<std::vector<in
   config.episode_limit = std::max<int>(1, static_cast<int>(actions.size()));
   config.observe_velocities = false;
   config.prey_control = PreyControl::Learner;
-  if (const std::string why = config.validate(); !why.empty()) fail(state_source, why);
+  if (std::string why; !config.is_valid(&why)) fail(state_source, why);
 
   MpeTagEnv env(config, 0);
   env.reset_to(start.agent_pos, start.agent_vel, start.landmark_pos);

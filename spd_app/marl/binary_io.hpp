@@ -11,6 +11,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "envs/generator.hpp"
+
 namespace spd::marl::bin {
 
 template <class T>
@@ -66,15 +68,15 @@ inline void expect_tag(std::istream& in, const std::string& tag) {
 }
 
 // A generator's state as text (the standard's stream format) and back; a corrupt text throws.
-inline std::string rng_text(const std::mt19937_64& g) {
-  std::ostringstream s;
-  s << g;
-  return s.str();
-}
+// A generator's state in checkpoints: the environments' codec (envs/generator.hpp), with a
+// damaged state reported as a corrupt checkpoint.
+inline std::string rng_text(const std::mt19937_64& g) { return envs::generator_text(g); }
 inline void set_rng(std::mt19937_64& g, const std::string& text) {
-  std::istringstream s(text);
-  s >> g;
-  if (!s) throw std::runtime_error("checkpoint: corrupt random generator state");
+  try {
+    g = envs::parse_generator_text(text, "checkpoint");
+  } catch (const std::invalid_argument&) {
+    throw std::runtime_error("checkpoint: corrupt random generator state");
+  }
 }
 
 }  // namespace spd::marl::bin

@@ -2,12 +2,7 @@
 
 #include <cmath>
 
-#include "common/validity.hpp"
-
 namespace spd::marl {
-
-bool QmixConfig::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
-void QmixConfig::validate() const { throw_if_problem(first_problem()); }
 
 std::string QmixConfig::first_problem() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };

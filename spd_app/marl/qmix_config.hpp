@@ -3,11 +3,13 @@
 // docs/reference-code.md, "Learner" and "Hyperparameters"). Plain data.
 #include <string>
 
+#include "common/validity.hpp"
+
 namespace spd::marl {
 
 enum class OptimizerKind { Adam, RMSprop };
 
-struct QmixConfig {
+struct QmixConfig : Validated<QmixConfig> {
   // Networks
   int rnn_hidden_dim = 256;      // agent GRU width (pymarl: 64)
   int mixing_embed_dim = 32;
@@ -32,12 +34,9 @@ struct QmixConfig {
   int epsilon_anneal_time = 100000;
   // Time-limit ends: terminal as the reference stores them (false), or bootstrapped (true).
   bool bootstrap_time_limit = false;
-  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
-  // throws std::invalid_argument with it.
-  bool is_valid(std::string* why = nullptr) const;
-  void validate() const;
 
  private:
+  friend Validated;  // is_valid() and validate() (common/validity.hpp)
   std::string first_problem() const;
 };
 

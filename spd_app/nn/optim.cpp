@@ -57,7 +57,7 @@ constexpr detail::TableWords kStateWords{"state", "optimiser", "the state of"};
 
 }  // namespace
 
-std::string AdamOptions::validate() const {
+std::string AdamOptions::first_problem() const {
   if (!(lr > 0.0 && std::isfinite(lr))) return field_message("AdamOptions", "lr", "> 0 and finite", lr);
   if (!(beta1 >= 0.0 && beta1 < 1.0)) return field_message("AdamOptions", "beta1", "in [0, 1)", beta1);
   if (!(beta2 >= 0.0 && beta2 < 1.0)) return field_message("AdamOptions", "beta2", "in [0, 1)", beta2);
@@ -67,7 +67,7 @@ std::string AdamOptions::validate() const {
   return {};
 }
 
-std::string RMSpropOptions::validate() const {
+std::string RMSpropOptions::first_problem() const {
   if (!(lr > 0.0 && std::isfinite(lr))) return field_message("RMSpropOptions", "lr", "> 0 and finite", lr);
   if (!(alpha >= 0.0 && alpha < 1.0)) return field_message("RMSpropOptions", "alpha", "in [0, 1)", alpha);
   if (!(eps > 0.0)) return field_message("RMSpropOptions", "eps", "> 0", eps);
@@ -82,7 +82,7 @@ void Optimizer::zero_grad() {
 
 Adam::Adam(ParameterList params, const AdamOptions& options)
     : Optimizer(std::move(params)), o_(options) {
-  if (const std::string e = o_.validate(); !e.empty()) throw std::invalid_argument("Adam: " + e);
+  if (std::string e; !o_.is_valid(&e)) throw std::invalid_argument("Adam: " + e);
   check_params(params_, "Adam");
   m_ = zero_buffers(params_);
   v_ = zero_buffers(params_);
@@ -137,7 +137,7 @@ void Adam::load_state(std::istream& in) {
 
 RMSprop::RMSprop(ParameterList params, const RMSpropOptions& options)
     : Optimizer(std::move(params)), o_(options) {
-  if (const std::string e = o_.validate(); !e.empty()) throw std::invalid_argument("RMSprop: " + e);
+  if (std::string e; !o_.is_valid(&e)) throw std::invalid_argument("RMSprop: " + e);
   check_params(params_, "RMSprop");
   v_ = zero_buffers(params_);
 }

@@ -6,17 +6,24 @@
 #include <iosfwd>
 #include <string>
 
+#include "common/validity.hpp"
 #include "nn/tensor.hpp"
 
 namespace spd::nn {
 
-struct AdamOptions {
+struct AdamOptions : Validated<AdamOptions> {
   double lr = 1e-3, beta1 = 0.9, beta2 = 0.999, eps = 1e-8, weight_decay = 0.0;
-  std::string validate() const;  // empty when valid
+
+ private:
+  friend Validated;  // is_valid() and validate() (common/validity.hpp)
+  std::string first_problem() const;
 };
-struct RMSpropOptions {
+struct RMSpropOptions : Validated<RMSpropOptions> {
   double lr = 1e-2, alpha = 0.99, eps = 1e-8, weight_decay = 0.0;
-  std::string validate() const;
+
+ private:
+  friend Validated;
+  std::string first_problem() const;
 };
 
 class Optimizer {

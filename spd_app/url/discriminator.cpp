@@ -51,7 +51,7 @@ Discriminator::Discriminator(int inputs, int classes, int hidden, double lr, std
   init_layer(l3_, rng);
   nn::AdamOptions o;
   o.lr = lr;
-  if (const std::string why = o.validate(); !why.empty()) throw std::invalid_argument("Discriminator: " + why);
+  if (std::string why; !o.is_valid(&why)) throw std::invalid_argument("Discriminator: " + why);
   opt_ = std::make_unique<nn::Adam>(parameters(), o);
 }
 

@@ -8,7 +8,6 @@
 #include <utility>
 #include <vector>
 
-#include "common/validity.hpp"
 #include "url/synergy_graph.hpp"
 
 namespace spd::url {
@@ -18,9 +17,6 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 }  // namespace
-
-bool DspOptions::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
-void DspOptions::validate() const { throw_if_problem(first_problem()); }
 
 std::string DspOptions::first_problem() const {
   if (repeats < 1) return "d_sp repeats must be >= 1 (got " + std::to_string(repeats) + ")";

@@ -8,11 +8,12 @@
 
 #include <gwot/graph_set.hpp>
 
+#include "common/validity.hpp"
 #include "url/greedy_play.hpp"
 
 namespace spd::url {
 
-struct DspOptions {
+struct DspOptions : Validated<DspOptions> {
   int repeats = 150;  // draws per skill
   int samples = 25;   // graphs per skill and draw (the reference: 2500 // 100)
   std::uint64_t seed = 0;
@@ -21,12 +22,9 @@ struct DspOptions {
   // numerics and per-problem stopping. set.gw.numerics decides which numerics give d_sp; the
   // other is computed on the same draws too (DspResult::d_sp_numerics_safe, d_sp_numerics_reference).
   gwot::GraphSetOptions set = {};
-  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
-  // throws std::invalid_argument with it.
-  bool is_valid(std::string* why = nullptr) const;
-  void validate() const;
 
  private:
+  friend Validated;  // is_valid() and validate() (common/validity.hpp)
   std::string first_problem() const;
 };
 

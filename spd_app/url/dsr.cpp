@@ -9,7 +9,6 @@
 #include <utility>
 #include <vector>
 
-#include "common/validity.hpp"
 #include "nn/optim.hpp"
 #include "url/discriminator.hpp"
 #include "url/sampling.hpp"
@@ -32,9 +31,6 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
 }
 
 }  // namespace
-
-bool DsrOptions::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
-void DsrOptions::validate() const { throw_if_problem(first_problem()); }
 
 std::string DsrOptions::first_problem() const {
   if (steps < 1) return "DSR steps must be >= 1 (got " + std::to_string(steps) + ")";

@@ -5,23 +5,21 @@
 #include <string>
 #include <vector>
 
+#include "common/validity.hpp"
 #include "url/greedy_play.hpp"
 
 namespace spd::url {
 
-struct DsrOptions {
+struct DsrOptions : Validated<DsrOptions> {
   int steps = 1000;      // discriminator updates
   int batch = 200;       // samples per update, drawn without replacement
   int hidden = 256;      // MLP in-hidden-hidden-Z
   double lr = 3e-4;      // Adam
   double heldout_fraction = 0.2;  // episodes of each skill kept out of the held-out fit
   std::uint64_t seed = 0;
-  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
-  // throws std::invalid_argument with it.
-  bool is_valid(std::string* why = nullptr) const;
-  void validate() const;
 
  private:
+  friend Validated;  // is_valid() and validate() (common/validity.hpp)
   std::string first_problem() const;
 };
 

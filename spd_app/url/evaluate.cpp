@@ -10,8 +10,6 @@
 #include <utility>
 #include <vector>
 
-#include "common/validity.hpp"
-
 namespace spd::url {
 
 namespace {
@@ -50,9 +48,6 @@ class Stopwatch {
 };
 
 }  // namespace
-
-bool EvaluateOptions::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
-void EvaluateOptions::validate() const { throw_if_problem(first_problem()); }
 
 std::string EvaluateOptions::first_problem() const {
   if (episodes < 1) return "episodes must be >= 1 (got " + std::to_string(episodes) + ")";

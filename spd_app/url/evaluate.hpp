@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/validity.hpp"
 #include "url/dsp.hpp"
 #include "url/dsr.hpp"
 #include "url/greedy_play.hpp"
@@ -31,17 +32,14 @@ struct RunEvaluation {
   DspResult dsp;
 };
 
-struct EvaluateOptions {
+struct EvaluateOptions : Validated<EvaluateOptions> {
   int episodes = 50;  // greedy episodes per skill
   DsrOptions dsr;     // its seed is derived from the evaluation seed
   DspOptions dsp;     // its seed is derived from the evaluation seed
   int threads = 0;    // episode collection (0: all cores)
-  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
-  // throws std::invalid_argument with it.
-  bool is_valid(std::string* why = nullptr) const;
-  void validate() const;
 
  private:
+  friend Validated;  // is_valid() and validate() (common/validity.hpp)
   std::string first_problem() const;
 };
 

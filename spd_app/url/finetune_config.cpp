@@ -2,12 +2,7 @@
 
 #include <cmath>
 
-#include "common/validity.hpp"
-
 namespace spd::url {
-
-bool FinetuneConfig::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
-void FinetuneConfig::validate() const { throw_if_problem(first_problem()); }
 
 std::string FinetuneConfig::first_problem() const {
   if (skill < -1) return "finetune.skill must be -1 (select among all skills) or a skill index >= 0";

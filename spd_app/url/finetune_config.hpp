@@ -3,9 +3,11 @@
 // (docs/reference-code.md, "Downstream fine-tuning"; docs/spd_app.md, "finetune"). Plain data.
 #include <string>
 
+#include "common/validity.hpp"
+
 namespace spd::url {
 
-struct FinetuneConfig {
+struct FinetuneConfig : Validated<FinetuneConfig> {
   std::string from;                  // pretraining run directory; empty: QMIX from scratch
   int skill = -1;                    // >= 0: fine-tune only this pretrained skill (no selection)
   // Selection phase: every skill is trained on the task reward in turn for judge_t environment
@@ -21,12 +23,9 @@ struct FinetuneConfig {
   // neither for MPE; the command picks those defaults by environment).
   bool load_mixer = false;
   bool load_optim = false;
-  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
-  // throws std::invalid_argument with it.
-  bool is_valid(std::string* why = nullptr) const;
-  void validate() const;
 
  private:
+  friend Validated;  // is_valid() and validate() (common/validity.hpp)
   std::string first_problem() const;
 };
 

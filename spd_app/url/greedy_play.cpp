@@ -11,7 +11,6 @@
 #include <utility>
 #include <vector>
 
-#include "common/validity.hpp"
 #include "url/synergy_graph.hpp"
 
 namespace spd::url {
@@ -46,9 +45,6 @@ int play_greedy_episode(envs::MultiAgentEnv& env, const marl::RnnAgent& agent, m
   observe(t, obs);
   return t;
 }
-
-bool EvaluationData::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
-void EvaluationData::validate() const { throw_if_problem(first_problem()); }
 
 std::string EvaluationData::first_problem() const {
   if (nodes < 1) return "the environment has no synergy-graph nodes";

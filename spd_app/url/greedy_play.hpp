@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/validity.hpp"
 #include "marl/controller.hpp"
 #include "url/skill_policies.hpp"
 
@@ -27,15 +28,12 @@ struct SkillSamples {
   int steps() const { return episode_begin.empty() ? 0 : episode_begin.back(); }
   int episodes() const { return episode_begin.empty() ? 0 : static_cast<int>(episode_begin.size()) - 1; }
 };
-struct EvaluationData {
+struct EvaluationData : Validated<EvaluationData> {
   int nodes = 0;
   std::vector<SkillSamples> skills;
-  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
-  // throws std::invalid_argument with it.
-  bool is_valid(std::string* why = nullptr) const;
-  void validate() const;
 
  private:
+  friend Validated;  // is_valid() and validate() (common/validity.hpp)
   std::string first_problem() const;
 };
 

@@ -3,8 +3,6 @@
 #include <cmath>
 #include <string>
 
-#include "common/validity.hpp"
-
 namespace spd::url {
 
 namespace {
@@ -19,9 +17,6 @@ std::string num(double v) {
 bool positive(double v) { return std::isfinite(v) && v > 0.0; }
 
 }  // namespace
-
-bool UrlConfig::is_valid(std::string* why) const { return valid_unless(first_problem(), why); }
-void UrlConfig::validate() const { throw_if_problem(first_problem()); }
 
 std::string UrlConfig::first_problem() const {
   const bool spd = algorithm == Algorithm::Spd;

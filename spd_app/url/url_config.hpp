@@ -3,6 +3,8 @@
 // (docs/reference-code.md, "Hyperparameters"; docs/unsupervised-rewards.md). Plain data.
 #include <string>
 
+#include "common/validity.hpp"
+
 namespace spd::url {
 
 enum class Algorithm { Spd, Diayn, Wurl };
@@ -18,7 +20,7 @@ enum class GwStopping { PerProblem, BatchWide };      // each GW problem stops a
 enum class WurlRewards { Aligned, Reference };        // per-step WURL costs in step order, or the reference's gather order
 enum class GraphScale { None, MeanDistance };         // SPD graphs as they are, or divided by their mean distance
 
-struct UrlConfig {
+struct UrlConfig : Validated<UrlConfig> {
   Algorithm algorithm = Algorithm::Spd;
   int skills = 10;                    // Z: separate joint policies
   SkillOrder skill_order = SkillOrder::RoundRobin;
@@ -51,12 +53,9 @@ struct UrlConfig {
   // WURL
   int wurl_projections = 5;
   WurlRewards wurl_rewards = WurlRewards::Aligned;
-  // docs/conventions.md: false with the first problem (naming the key) in *why; validate()
-  // throws std::invalid_argument with it.
-  bool is_valid(std::string* why = nullptr) const;
-  void validate() const;
 
  private:
+  friend Validated;  // is_valid() and validate() (common/validity.hpp)
   std::string first_problem() const;
 };
 

@@ -77,15 +77,15 @@ StepResult shoot_at_empty_goal(FootballEnv& env) {
 }  // namespace
 
 TEST_CASE("football: config validation and map-style table") {
-  CHECK(FootballConfig{}.validate().empty());
+  CHECK(spd::test::problem_of(FootballConfig{}).empty());
   CHECK(FootballConfig{}.map_style == 6);
   CHECK(FootballConfig{}.episode_limit == 150);
   FootballConfig c;
   c.map_style = 8;
-  CHECK(c.validate().find("map_style") != std::string::npos);
+  CHECK(spd::test::problem_of(c).find("map_style") != std::string::npos);
   c = {};
   c.right_difficulty = 1.5;
-  CHECK(c.validate().find("right_difficulty") != std::string::npos);
+  CHECK(spd::test::problem_of(c).find("right_difficulty") != std::string::npos);
   c = {};
   c.episode_limit = 0;
   CHECK_THROWS_WITH_AS(FootballEnv(c, 1), doctest::Contains("episode_limit"), std::invalid_argument);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir.hpp"
 #include "envs/mpe_tag.hpp"
 
 using namespace spd::envs;
@@ -459,12 +460,12 @@ TEST_CASE("envs: a seed fixes the episode, rng state round trip") {
 TEST_CASE("envs: validate names the invalid field and the factory throws its message") {
   for (const MpeTagConfig& ok : {simple_tag_v2_preset(), spd_tag_preset(),
                                   spd_tag_downstream_preset(), MpeTagConfig{}}) {
-    CHECK(ok.validate().empty());
+    CHECK(spd::test::problem_of(ok).empty());
   }
   const auto message = [](auto mutate) {
     MpeTagConfig c = spd_tag_preset();
     mutate(c);
-    return c.validate();
+    return spd::test::problem_of(c);
   };
   CHECK(message([](MpeTagConfig& c) { c.num_predators = 0; }).find("num_predators") != std::string::npos);
   CHECK(message([](MpeTagConfig& c) { c.num_prey = 0; }).find("num_prey") != std::string::npos);
@@ -480,7 +481,7 @@ TEST_CASE("envs: validate names the invalid field and the factory throws its mes
     (void)make_mpe_tag(bad, 1);
     FAIL("make_mpe_tag accepted an invalid config");
   } catch (const std::invalid_argument& e) {
-    CHECK(std::string(e.what()) == bad.validate());
+    CHECK(std::string(e.what()) == spd::test::problem_of(bad));
   }
   const auto env = make_mpe_tag(spd_tag_preset(), 1);
   CHECK(env->spec().state_dim == 48);

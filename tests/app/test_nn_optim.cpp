@@ -7,6 +7,7 @@
 #include <random>
 #include <sstream>
 
+#include "temp_dir.hpp"
 #include "nn/gru.hpp"
 #include "nn/layers.hpp"
 #include "nn/optim.hpp"
@@ -118,15 +119,27 @@ TEST_CASE("nn: Adam and RMSprop steps match PyTorch") {
       0.515880108f, 1.1100601f};
 
   using spd::nn::Adam, spd::nn::AdamOptions, spd::nn::RMSprop, spd::nn::RMSpropOptions;
-  check_against_torch(optimizer<Adam>(AdamOptions{.lr = 0.01}), kAdamDefault);
-  check_against_torch(optimizer<Adam>(AdamOptions{
-                          .lr = 0.05, .beta1 = 0.8, .beta2 = 0.95, .eps = 1e-6, .weight_decay = 0.1}),
-                      kAdamDecay);
-  check_against_torch(optimizer<RMSprop>(RMSpropOptions{.lr = 0.01, .alpha = 0.99, .eps = 1e-8}),
-                      kRmspropDefault);
-  check_against_torch(optimizer<RMSprop>(RMSpropOptions{
-                          .lr = 0.02, .alpha = 0.9, .eps = 1e-5, .weight_decay = 0.05}),
-                      kRmspropDecay);
+  // (Fields set one by one: the options derive from Validated, so designated initializers
+  // would leave the base to -Wmissing-field-initializers.)
+  AdamOptions adam_default, adam_decay;
+  adam_default.lr = 0.01;
+  adam_decay.lr = 0.05;
+  adam_decay.beta1 = 0.8;
+  adam_decay.beta2 = 0.95;
+  adam_decay.eps = 1e-6;
+  adam_decay.weight_decay = 0.1;
+  RMSpropOptions rms_default, rms_decay;
+  rms_default.lr = 0.01;
+  rms_default.alpha = 0.99;
+  rms_default.eps = 1e-8;
+  rms_decay.lr = 0.02;
+  rms_decay.alpha = 0.9;
+  rms_decay.eps = 1e-5;
+  rms_decay.weight_decay = 0.05;
+  check_against_torch(optimizer<Adam>(adam_default), kAdamDefault);
+  check_against_torch(optimizer<Adam>(adam_decay), kAdamDecay);
+  check_against_torch(optimizer<RMSprop>(rms_default), kRmspropDefault);
+  check_against_torch(optimizer<RMSprop>(rms_decay), kRmspropDecay);
 
   Parameter p{"p", Matrix::Zero(1, 2), Matrix::Ones(1, 2)};
   spd::nn::Adam adam({&p}, spd::nn::AdamOptions{});
@@ -258,11 +271,11 @@ TEST_CASE("nn: loading rejects other models, truncated streams and bad headers")
 
 TEST_CASE("nn: invalid optimiser options are rejected with the field's name") {
   spd::nn::AdamOptions adam;
-  CHECK(adam.validate().empty());
+  CHECK(spd::test::problem_of(adam).empty());
   const auto adam_error = [](auto edit) {
     spd::nn::AdamOptions o;
     edit(o);
-    return o.validate();
+    return spd::test::problem_of(o);
   };
   CHECK(adam_error([](auto& o) { o.lr = 0.0; }).find("lr") != std::string::npos);
   CHECK(adam_error([](auto& o) { o.lr = std::nan(""); }).find("lr") != std::string::npos);
@@ -273,15 +286,15 @@ TEST_CASE("nn: invalid optimiser options are rejected with the field's name") {
   CHECK(adam_error([](auto& o) { o.beta1 = 0.0; }).empty());
 
   spd::nn::RMSpropOptions rms;
-  CHECK(rms.validate().empty());
+  CHECK(spd::test::problem_of(rms).empty());
   rms.alpha = 1.5;
-  CHECK(rms.validate().find("alpha") != std::string::npos);
+  CHECK(spd::test::problem_of(rms).find("alpha") != std::string::npos);
   rms.alpha = 0.99;
   rms.eps = -1.0;
-  CHECK(rms.validate().find("eps") != std::string::npos);
+  CHECK(spd::test::problem_of(rms).find("eps") != std::string::npos);
   rms.eps = 1e-5;
   rms.lr = -1.0;
-  CHECK(rms.validate().find("lr") != std::string::npos);
+  CHECK(spd::test::problem_of(rms).find("lr") != std::string::npos);
 
   Parameter p{"p", Matrix::Zero(1, 1), Matrix::Zero(1, 1)};
   spd::nn::AdamOptions bad;

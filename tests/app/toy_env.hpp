@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "envs/env.hpp"
+#include "envs/generator.hpp"
 
 namespace spd::test {
 
@@ -47,15 +48,8 @@ class CueGame final : public envs::MultiAgentEnv {
     for (auto& a : out) a = 1;
     out[0] = 0;
   }
-  std::string rng_state() const override {
-    std::ostringstream s;
-    s << rng_;
-    return s.str();
-  }
-  void set_rng_state(const std::string& st) override {
-    std::istringstream s(st);
-    s >> rng_;
-  }
+  std::string rng_state() const override { return envs::generator_text(rng_); }
+  void set_rng_state(const std::string& st) override { rng_ = envs::parse_generator_text(st, "CueGame"); }
 
  private:
   envs::EnvSpec spec_;
