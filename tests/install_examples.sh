@@ -1,6 +1,6 @@
 #!/bin/sh
-# Installs the build tree into a temporary prefix, then configures, builds and runs every
-# example under examples/ as a separate project against the installed package
+# Installs the build tree into a temporary prefix, then configures and builds examples/ as a
+# project of its own against the installed package and runs every example
 # (find_package(gwot) + gwot::gwot). Catches a broken export or a missing installed file.
 # usage: install_examples.sh BUILD_DIR SOURCE_DIR
 set -eu
@@ -13,15 +13,15 @@ test -f "$work/prefix/lib/cmake/gwot/gwotConfig.cmake" || { echo "gwotConfig.cma
 test -f "$work/prefix/lib/pkgconfig/gwot.pc" || { echo "gwot.pc not installed" >&2; exit 1; }
 gen=""
 command -v ninja >/dev/null 2>&1 && gen="-G Ninja"
+# shellcheck disable=SC2086
+cmake -S "$src/examples" -B "$work/examples" $gen -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+cmake --build "$work/examples" >/dev/null
 for dir in "$src"/examples/*/; do
   name="$(basename "$dir")"
   echo "== example $name =="
-  # shellcheck disable=SC2086
-  cmake -S "$dir" -B "$work/$name" $gen -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
-  cmake --build "$work/$name" >/dev/null
   case "$name" in
-    graph_matching) "$work/$name/$name" --help ;;
-    *) "$work/$name/$name" ;;
+    graph_matching) "$work/examples/$name/$name" --help ;;
+    *) "$work/examples/$name/$name" ;;
   esac
 done
 # The static library links too: a two-line consumer of gwot::gwot_static.

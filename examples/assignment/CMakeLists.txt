@@ -1,7 +1,0 @@
-cmake_minimum_required(VERSION 3.20)
-project(gwot_example_assignment LANGUAGES CXX)
-if(NOT TARGET gwot::gwot)
-  find_package(gwot 0.1 CONFIG REQUIRED)
-endif()
-add_executable(assignment main.cpp)
-target_link_libraries(assignment PRIVATE gwot::gwot)
