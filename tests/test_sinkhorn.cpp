@@ -16,10 +16,7 @@ using gwot::SinkhornMethod;
 using gwot::SinkhornOptions;
 using gwot::Status;
 using gwot::Vector;
-using gwot::testing::gaussian_points;
-using gwot::testing::uniform;
-using gwot::testing::max_abs_diff;
-using gwot::testing::sq_distances;
+using namespace gwot::testing;  // test_util.hpp
 
 namespace {
 

@@ -89,24 +89,20 @@ void load_pretrained(url::Finetuner& ft, const AppConfig& config, Logger& log) {
           (f.load_mixer ? ", mixer" : "") + (f.load_optim ? ", optimiser state" : "") + ")");
 }
 
-class FinetuneTask final : public TrainingTask {
+class FinetuneTask final : public RunnerTask<url::Finetuner> {
  public:
   FinetuneTask(const AppConfig& config, const std::vector<int>& labels)
-      : config_(config),
-        ft_(make_env(config, config.run.seed), make_env(config, config.run.seed + 7919), config.qmix, config.finetune,
-            labels, config.run.seed),
-        candidates_(ft_.candidates()),
-        wins_(ft_.spec().reports_wins),
+      : RunnerTask(make_env(config, config.run.seed), make_env(config, config.run.seed + 7919), config.qmix,
+                   config.finetune, labels, config.run.seed),
+        config_(config),
+        candidates_(runner_.candidates()),
+        wins_(runner_.spec().reports_wins),
         last_test_(std::size_t(candidates_), kNaN) {}
 
   std::string command() const override { return "finetune"; }
   std::string label() const override { return "finetune"; }
-  long long t_env() const override { return ft_.t_env(); }
-  long long episodes() const override { return ft_.episodes(); }
 
   std::string state_blob() const override { return "finetuner.bin"; }
-  void save_state(std::ostream& out) const override { ft_.save(out); }
-  void load_state(std::istream& in) override { ft_.load(in); }
   void save_loop(nlohmann::json& j) const override {
     j["window"] = {{"episodes", window_.episodes}, {"wins", window_.wins}, {"updates", window_.updates},
                    {"return_sum", window_.return_sum}, {"loss_sum", window_.loss_sum}};
@@ -131,36 +127,36 @@ class FinetuneTask final : public TrainingTask {
 
   void start(Logger& log) override {
     const url::FinetuneConfig& f = config_.finetune;
-    if (!f.from.empty()) load_pretrained(ft_, config_, log);
+    if (!f.from.empty()) load_pretrained(runner_, config_, log);
     const std::string what = f.from.empty() ? std::string("QMIX from scratch")
                              : candidates_ > 1 ? "the best of " + std::to_string(candidates_) +
                                                      " pretrained skills (selection for " + std::to_string(f.judge_t) +
                                                      " steps)"
                                                : "pretrained skill " + std::to_string(f.skill);
-    log.log("finetune: " + what + " on " + config_.env.name + ", " + envs::shape_text(ft_.spec()) + ", episode " +
-            std::to_string(ft_.spec().episode_limit) + " steps; t_max " + std::to_string(config_.run.t_max));
+    log.log("finetune: " + what + " on " + config_.env.name + ", " + envs::shape_text(runner_.spec()) + ", episode " +
+            std::to_string(runner_.spec().episode_limit) + " steps; t_max " + std::to_string(config_.run.t_max));
     if (candidates_ > 1 && f.judge_t < config_.run.test_interval)
       log.log("warning: finetune.judge_t < run.test_interval: the choice is made before any test phase "
-              "(every score 0: skill " + std::to_string(ft_.label(0)) + " wins)");
+              "(every score 0: skill " + std::to_string(runner_.label(0)) + " wins)");
   }
   bool test_if_due(Logger& log) override {
-    if (!ft_.test_due(config_.run.test_interval)) return false;
+    if (!runner_.test_due(config_.run.test_interval)) return false;
     run_tests(log);
     return true;
   }
   bool final_test(bool row_pending, Logger& log) override {
-    if (!row_pending && !ft_.test_due(config_.run.test_interval)) return false;
+    if (!row_pending && !runner_.test_due(config_.run.test_interval)) return false;
     run_tests(log);
     return true;
   }
   std::optional<double> train_episode(Logger& log) override {
-    const url::FinetuneEpisode e = ft_.train_episode();
+    const url::FinetuneEpisode e = runner_.train_episode();
     if (e.chose_now) {
       std::string scores;
       for (int k = 0; k < candidates_; ++k)
-        scores += (k ? ", " : "") + std::to_string(ft_.label(k)) + ": " + format_significant(ft_.scores()[std::size_t(k)]);
-      log.log("selection done at t_env " + std::to_string(ft_.t_env() - e.steps) + ": skill " +
-              std::to_string(ft_.label(ft_.chosen())) + " continues (scores " + scores + ")");
+        scores += (k ? ", " : "") + std::to_string(runner_.label(k)) + ": " + format_significant(runner_.scores()[std::size_t(k)]);
+      log.log("selection done at t_env " + std::to_string(runner_.t_env() - e.steps) + ": skill " +
+              std::to_string(runner_.label(runner_.chosen())) + " continues (scores " + scores + ")");
     }
     ++window_.episodes;
     window_.return_sum += e.env_return;
@@ -169,23 +165,23 @@ class FinetuneTask final : public TrainingTask {
     return e.env_return;
   }
   void append_row(MetricsRow& row, Logger&) override {
-    row.insert(row.end(), {{"epsilon", ft_.epsilon()},
-                           {"selecting", ft_.selecting() ? 1.0 : 0.0},
-                           {"skill", ft_.chosen() >= 0 ? double(ft_.label(ft_.chosen())) : kNaN},
-                           {"leader_skill", double(ft_.label(ft_.leader()))},
+    row.insert(row.end(), {{"epsilon", runner_.epsilon()},
+                           {"selecting", runner_.selecting() ? 1.0 : 0.0},
+                           {"skill", runner_.chosen() >= 0 ? double(runner_.label(runner_.chosen())) : kNaN},
+                           {"leader_skill", double(runner_.label(runner_.leader()))},
                            {"train_return_mean", ratio(window_.return_sum, window_.episodes)},
                            {"train_win_rate", wins_ ? ratio(double(window_.wins), window_.episodes) : kNaN},
                            {"test_return_mean", test_return_},
                            {"test_return_std", test_std_},
                            {"test_win_rate", wins_ ? test_win_ : kNaN},
                            {"loss", ratio(window_.loss_sum, window_.updates)},
-                           {"updates", double(ft_.updates())}});
+                           {"updates", double(runner_.updates())}});
     if (candidates_ > 1)
       for (int k = 0; k < candidates_; ++k) {
         std::string p = "z";  // (appending: GCC 12 warns falsely, -Wrestrict, on "z" + to_string)
-        p += std::to_string(ft_.label(k));
+        p += std::to_string(runner_.label(k));
         row.push_back({p + "_test_return", last_test_[std::size_t(k)]});
-        row.push_back({p + "_score", ft_.scores()[std::size_t(k)]});
+        row.push_back({p + "_score", runner_.scores()[std::size_t(k)]});
       }
     window_ = Window{};
     test_return_ = test_std_ = test_win_ = kNaN;
@@ -195,31 +191,30 @@ class FinetuneTask final : public TrainingTask {
   // for starting other runs from it.
   bool writes_models() const override { return true; }
   void save_models(const std::filesystem::path& run_dir) override {
-    marl::QmixLearner& team = ft_.learner(ft_.leader());
+    marl::QmixLearner& team = runner_.learner(runner_.leader());
     save_team_models(run_dir, url::model_files::team_stem(), team.agent(), team);
   }
   std::string done_line(double elapsed_s, const std::filesystem::path& run_dir) const override {
-    return "done: " + std::to_string(ft_.t_env()) + " steps, " + std::to_string(ft_.episodes()) + " episodes in " +
+    return "done: " + std::to_string(runner_.t_env()) + " steps, " + std::to_string(runner_.episodes()) + " episodes in " +
            format_eta(elapsed_s) + "; results in " + run_dir.string() + ", the team in models/";
   }
 
  private:
   void run_tests(Logger& log) {
-    const std::vector<url::CandidateTest> tests = ft_.test(config_.run.test_nepisode);
-    const int leader = ft_.leader();
+    const std::vector<url::CandidateTest> tests = runner_.test(config_.run.test_nepisode);
+    const int leader = runner_.leader();
     for (const url::CandidateTest& t : tests) {
       last_test_[std::size_t(t.candidate)] = t.return_mean;
       if (t.candidate == leader) { test_return_ = t.return_mean; test_std_ = t.return_std; test_win_ = t.win_rate; }
     }
-    std::string line = "t_env " + std::to_string(ft_.t_env()) + ": greedy test return " + format_significant(test_return_) +
+    std::string line = "t_env " + std::to_string(runner_.t_env()) + ": greedy test return " + format_significant(test_return_) +
                        (wins_ ? ", win rate " + format_significant(test_win_) : std::string()) + ", epsilon " +
-                       format_significant(ft_.epsilon());
-    if (ft_.selecting()) line += " (selecting; leader skill " + std::to_string(ft_.label(leader)) + ")";
+                       format_significant(runner_.epsilon());
+    if (runner_.selecting()) line += " (selecting; leader skill " + std::to_string(runner_.label(leader)) + ")";
     log.log(line);
   }
 
   const AppConfig& config_;
-  url::Finetuner ft_;
   const int candidates_;
   const bool wins_;
   Window window_;

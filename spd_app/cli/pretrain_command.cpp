@@ -41,22 +41,18 @@ double ratio(double sum, long long n) { return n > 0 ? sum / double(n) : kNaN; }
 
 std::string percent(double part, double total) { return format_double(std::round(1000 * part / total) / 10) + " %"; }
 
-class PretrainTask final : public TrainingTask {
+class PretrainTask final : public RunnerTask<url::Pretrainer> {
  public:
   explicit PretrainTask(const AppConfig& config)
-      : config_(config),
+      : RunnerTask(make_env(config, config.run.seed), config.qmix, config.url, config.run.seed),
+        config_(config),
         skills_(config.url.skills),
-        pre_(make_env(config, config.run.seed), config.qmix, config.url, config.run.seed),
         window_(std::size_t(skills_)) {}
 
   std::string command() const override { return "pretrain"; }
   std::string label() const override { return std::string("pretrain ") + key_text(config_, "url.algorithm"); }
-  long long t_env() const override { return pre_.t_env(); }
-  long long episodes() const override { return pre_.episodes(); }
 
   std::string state_blob() const override { return "pretrainer.bin"; }
-  void save_state(std::ostream& out) const override { pre_.save(out); }
-  void load_state(std::istream& in) override { pre_.load(in); }
   void save_loop(nlohmann::json& j) const override {
     j["window"] = window_;
     j["test_pseudo_return"] = json_number(test_pseudo_return_);
@@ -70,7 +66,7 @@ class PretrainTask final : public TrainingTask {
   }
 
   void start(Logger& log) override {
-    const envs::EnvSpec& s = pre_.spec();
+    const envs::EnvSpec& s = runner_.spec();
     log.log(std::string("pretrain: ") + key_text(config_, "url.algorithm") + ", " + std::to_string(skills_) +
             " skills on " + config_.env.name + " (preset " + config_.env.preset + "), " + std::to_string(s.n_agents) +
             " agents, episode " + std::to_string(s.episode_limit) + " steps; t_start " +
@@ -78,10 +74,10 @@ class PretrainTask final : public TrainingTask {
   }
   // The test phase's means wait for the next row (rows follow run.log_interval only).
   bool test_if_due(Logger&) override {
-    if (!pre_.test_due(config_.run.test_interval) || pre_.episodes() == 0) return false;
+    if (!runner_.test_due(config_.run.test_interval) || runner_.episodes() == 0) return false;
     double sum = 0.0, dsum = 0.0;
     int n = 0;
-    for (const url::SkillEpisode& e : pre_.test(config_.run.test_nepisode))
+    for (const url::SkillEpisode& e : runner_.test(config_.run.test_nepisode))
       if (e.reward.rewarded) { sum += e.reward.pseudo_return; dsum += e.reward.d_sp; ++n; }
     test_pseudo_return_ = n > 0 ? sum / n : kNaN;
     test_d_sp_ = n > 0 ? dsum / n : kNaN;
@@ -89,7 +85,7 @@ class PretrainTask final : public TrainingTask {
   }
   bool final_test(bool, Logger&) override { return false; }
   std::optional<double> train_episode(Logger&) override {
-    const url::SkillEpisode e = pre_.train_episode();
+    const url::SkillEpisode e = runner_.train_episode();
     SkillWindow& w = window_[std::size_t(e.skill)];
     ++w.episodes;
     w.env_return += e.env_return;
@@ -98,7 +94,7 @@ class PretrainTask final : public TrainingTask {
     return e.reward.rewarded ? std::optional<double>(e.reward.pseudo_return) : std::nullopt;
   }
   void append_row(MetricsRow& row, Logger& log) override {
-    row.push_back({"epsilon", pre_.epsilon()});
+    row.push_back({"epsilon", runner_.epsilon()});
     double pr = 0.0, ds = 0.0, lo = 0.0;
     long long npr = 0, nlo = 0;
     for (int z = 0; z < skills_; ++z) {
@@ -119,27 +115,27 @@ class PretrainTask final : public TrainingTask {
     row.push_back({"loss_mean", ratio(lo, nlo)});
     row.push_back({"test_pseudo_return", test_pseudo_return_});
     row.push_back({"test_d_sp", test_d_sp_});
-    const url::PretrainTimes& t = pre_.times();
+    const url::PretrainTimes& t = runner_.times();
     row.push_back({"env_s", t.env_s});
     row.push_back({"act_s", t.act_s});
     row.push_back({"reward_s", t.reward_s});
     row.push_back({"learn_s", t.learn_s});
     // A mean over nothing (no update yet: the TD loss before url.t_start) reads "-", not nan.
     auto shown = [](double v) { return std::isnan(v) ? std::string("-") : format_double(v); };
-    log.log("t_env " + std::to_string(pre_.t_env()) + ": pseudo-return " + shown(ratio(pr, npr)) + ", d_sp " +
-            shown(ratio(ds, npr)) + ", TD loss " + shown(ratio(lo, nlo)) + ", epsilon " + format_double(pre_.epsilon()));
+    log.log("t_env " + std::to_string(runner_.t_env()) + ": pseudo-return " + shown(ratio(pr, npr)) + ", d_sp " +
+            shown(ratio(ds, npr)) + ", TD loss " + shown(ratio(lo, nlo)) + ", epsilon " + format_double(runner_.epsilon()));
     window_.assign(std::size_t(skills_), SkillWindow{});
     test_pseudo_return_ = test_d_sp_ = kNaN;
   }
   bool writes_models() const override { return true; }
   void save_models(const std::filesystem::path& run_dir) override {
     for (int z = 0; z < skills_; ++z)
-      save_team_models(run_dir, url::model_files::skill_stem(z), pre_.agent(z), pre_.learner(z));
+      save_team_models(run_dir, url::model_files::skill_stem(z), runner_.agent(z), runner_.learner(z));
   }
   std::string done_line(double elapsed_s, const std::filesystem::path& run_dir) const override {
-    const url::PretrainTimes& t = pre_.times();
+    const url::PretrainTimes& t = runner_.times();
     const double total = std::max(1e-9, t.env_s + t.act_s + t.reward_s + t.learn_s);
-    return "done: " + std::to_string(pre_.t_env()) + " steps in " + format_eta(elapsed_s) + "; time in env " +
+    return "done: " + std::to_string(runner_.t_env()) + " steps in " + format_eta(elapsed_s) + "; time in env " +
            percent(t.env_s, total) + ", acting " + percent(t.act_s, total) + ", rewards " +
            percent(t.reward_s, total) + ", learning " + percent(t.learn_s, total) + "; models in " +
            url::model_files::dir(run_dir).string();
@@ -148,7 +144,6 @@ class PretrainTask final : public TrainingTask {
  private:
   const AppConfig& config_;
   const int skills_;
-  url::Pretrainer pre_;
   std::vector<SkillWindow> window_;
   double test_pseudo_return_ = kNaN, test_d_sp_ = kNaN;  // of the last test phase
 };

@@ -50,21 +50,17 @@ constexpr std::size_t kRecent = 20;  // returns the progress display averages
 
 double mean_of(double sum, long long n) { return n > 0 ? sum / double(n) : std::numeric_limits<double>::quiet_NaN(); }
 
-class TrainTask final : public TrainingTask {
+class TrainTask final : public RunnerTask<marl::QmixTrainer> {
  public:
   explicit TrainTask(const AppConfig& config)
-      : config_(config),
-        trainer_(make_env(config, config.run.seed), make_env(config, config.run.seed + 7919), config.qmix,
-                 config.run.seed) {}
+      : RunnerTask(make_env(config, config.run.seed), make_env(config, config.run.seed + 7919), config.qmix,
+                   config.run.seed),
+        config_(config) {}
 
   std::string command() const override { return "train"; }
   std::string label() const override { return "train"; }
-  long long t_env() const override { return trainer_.t_env(); }
-  long long episodes() const override { return trainer_.episodes(); }
 
   std::string state_blob() const override { return "trainer.bin"; }
-  void save_state(std::ostream& out) const override { trainer_.save(out); }
-  void load_state(std::istream& in) override { trainer_.load(in); }
   void save_loop(nlohmann::json& j) const override {
     j["random_return"] = random_return_;
     j["window"] = window_.to_json();
@@ -78,27 +74,27 @@ class TrainTask final : public TrainingTask {
   }
 
   void start(Logger& log) override {
-    const envs::EnvSpec& s = trainer_.spec();
+    const envs::EnvSpec& s = runner_.spec();
     log.log("train: QMIX on " + config_.env.name + " (preset " + config_.env.preset + "), " +
             std::to_string(s.n_agents) + " agents, obs " + std::to_string(s.obs_dim) + ", state " +
             std::to_string(s.state_dim) + ", " + std::to_string(s.n_actions) + " actions, episode " +
             std::to_string(s.episode_limit) + " steps; t_max " + std::to_string(config_.run.t_max));
-    random_return_ = trainer_.test(config_.run.test_nepisode, 1.0).return_mean;
+    random_return_ = runner_.test(config_.run.test_nepisode, 1.0).return_mean;
     log.log("uniformly random policy: mean return " + std::to_string(random_return_) + " over " +
             std::to_string(config_.run.test_nepisode) + " episodes");
   }
   bool test_if_due(Logger&) override {
-    if (!trainer_.test_due(config_.run.test_interval)) return false;
-    test_ = trainer_.test(config_.run.test_nepisode);
+    if (!runner_.test_due(config_.run.test_interval)) return false;
+    test_ = runner_.test(config_.run.test_nepisode);
     return true;
   }
   bool final_test(bool row_pending, Logger&) override {
-    if (!row_pending && !trainer_.test_due(config_.run.test_interval)) return false;
-    test_ = trainer_.test(config_.run.test_nepisode);
+    if (!row_pending && !runner_.test_due(config_.run.test_interval)) return false;
+    test_ = runner_.test(config_.run.test_nepisode);
     return true;
   }
   std::optional<double> train_episode(Logger&) override {
-    const marl::EpisodeInfo info = trainer_.train_episode();
+    const marl::EpisodeInfo info = runner_.train_episode();
     window_.add(info);
     recent_.push_back(info.episode_return);
     if (recent_.size() > kRecent) recent_.pop_front();
@@ -111,15 +107,15 @@ class TrainTask final : public TrainingTask {
                            {"test_return_std", test ? test->return_std : nan},
                            {"train_return_mean", mean_of(window_.return_sum, window_.episodes)},
                            {"random_return", random_return_},
-                           {"epsilon", trainer_.epsilon()},
+                           {"epsilon", runner_.epsilon()},
                            {"loss", mean_of(window_.loss_sum, window_.updates)},
                            {"grad_norm", mean_of(window_.grad_sum, window_.updates)},
                            {"td_error_abs", mean_of(window_.td_sum, window_.updates)},
                            {"q_taken_mean", mean_of(window_.q_sum, window_.updates)},
                            {"target_mean", mean_of(window_.target_sum, window_.updates)},
-                           {"updates", double(trainer_.learner().updates())}});
+                           {"updates", double(runner_.learner().updates())}});
     // Where the task has a success (football: a goal), its rates, as finetune reports them.
-    const bool wins = trainer_.spec().reports_wins;
+    const bool wins = runner_.spec().reports_wins;
     const double test_win = test ? mean_of(double(test->wins), test->episodes) : nan;
     if (wins) {  // after train_return_mean (index 4) and test_return_std (index 3)
       row.insert(row.begin() + 5, {"train_win_rate", mean_of(double(window_.wins), window_.episodes)});
@@ -127,18 +123,17 @@ class TrainTask final : public TrainingTask {
     }
     window_ = Window{};
     if (test)
-      log.log("t_env " + std::to_string(trainer_.t_env()) + ": greedy test return " + std::to_string(test->return_mean) +
+      log.log("t_env " + std::to_string(runner_.t_env()) + ": greedy test return " + std::to_string(test->return_mean) +
               " +- " + std::to_string(test->return_std) + " (random " + std::to_string(random_return_) + ")" +
-              (wins ? ", win rate " + std::to_string(test_win) : "") + ", epsilon " + std::to_string(trainer_.epsilon()));
+              (wins ? ", win rate " + std::to_string(test_win) : "") + ", epsilon " + std::to_string(runner_.epsilon()));
   }
   std::string done_line(double elapsed_s, const std::filesystem::path& run_dir) const override {
-    return "done: " + std::to_string(trainer_.t_env()) + " steps, " + std::to_string(trainer_.episodes()) +
+    return "done: " + std::to_string(runner_.t_env()) + " steps, " + std::to_string(runner_.episodes()) +
            " episodes in " + format_eta(elapsed_s) + "; results in " + run_dir.string();
   }
 
  private:
   const AppConfig& config_;
-  marl::QmixTrainer trainer_;
   double random_return_ = 0.0;
   Window window_;
   std::deque<float> recent_;             // the last returns, for the progress display

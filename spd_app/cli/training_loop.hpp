@@ -14,6 +14,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <utility>
 
 #include "cli/config.hpp"
 #include "cli/logger.hpp"
@@ -66,6 +67,22 @@ class TrainingTask {
   virtual void save_models(const std::filesystem::path& /*run_dir*/) {}
   // The last log line of a finished run (the loop prefixes nothing).
   virtual std::string done_line(double elapsed_s, const std::filesystem::path& run_dir) const = 0;
+};
+
+// The usual task: one object that plays the episodes and learns (marl::QmixTrainer,
+// url::Pretrainer, url::Finetuner), which answers the loop's questions about steps and state.
+template <class Runner>
+class RunnerTask : public TrainingTask {
+ public:
+  long long t_env() const override { return runner_.t_env(); }
+  long long episodes() const override { return runner_.episodes(); }
+  void save_state(std::ostream& out) const override { runner_.save(out); }
+  void load_state(std::istream& in) override { runner_.load(in); }
+
+ protected:
+  template <class... Args>
+  explicit RunnerTask(Args&&... args) : runner_(std::forward<Args>(args)...) {}
+  Runner runner_;
 };
 
 // Called once the run directory exists (created, or opened for --resume).

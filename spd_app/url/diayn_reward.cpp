@@ -17,8 +17,7 @@ namespace bin = spd::marl::bin;
 namespace {
 
 const UrlConfig& checked(const UrlConfig& config, int nodes) {
-  if (std::string why; !config.is_valid(&why)) throw std::invalid_argument("DiaynDiscriminatorReward: " + why);
-  if (config.algorithm != Algorithm::Diayn) throw std::invalid_argument("DiaynDiscriminatorReward: url.algorithm is not diayn");
+  check_reward_config(config, Algorithm::Diayn, "diayn", "DiaynDiscriminatorReward");
   if (nodes < 1) throw std::invalid_argument("DiaynDiscriminatorReward: nodes must be >= 1");
   return config;
 }

@@ -37,8 +37,7 @@ namespace {
 // Checked before any member is built, so a bad config is reported by its key rather than by
 // whichever member fails first.
 const UrlConfig& checked(const UrlConfig& config, int nodes) {
-  if (std::string why; !config.is_valid(&why)) throw std::invalid_argument("SpdReward: " + why);
-  if (config.algorithm != Algorithm::Spd) throw std::invalid_argument("SpdReward: url.algorithm is not spd");
+  check_reward_config(config, Algorithm::Spd, "spd", "SpdReward");
   if (nodes < 1 || nodes > 16)
     throw std::invalid_argument("SpdReward: graphs of " + std::to_string(nodes) +
                                 " nodes (the batched GW solver takes 1 to 16)");

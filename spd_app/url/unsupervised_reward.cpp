@@ -9,6 +9,12 @@
 
 namespace spd::url {
 
+void check_reward_config(const UrlConfig& config, Algorithm algorithm, const char* word, const char* who) {
+  if (std::string why; !config.is_valid(&why)) throw std::invalid_argument(std::string(who) + ": " + why);
+  if (config.algorithm != algorithm)
+    throw std::invalid_argument(std::string(who) + ": url.algorithm is not " + word);
+}
+
 std::unique_ptr<UnsupervisedReward> make_unsupervised_reward(const UrlConfig& config, int nodes) {
   if (std::string why; !config.is_valid(&why))
     throw std::invalid_argument("make_unsupervised_reward: " + why);

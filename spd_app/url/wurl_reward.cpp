@@ -14,8 +14,7 @@ namespace bin = spd::marl::bin;
 namespace {
 
 const UrlConfig& checked(const UrlConfig& config, int nodes) {
-  if (std::string why; !config.is_valid(&why)) throw std::invalid_argument("WurlReward: " + why);
-  if (config.algorithm != Algorithm::Wurl) throw std::invalid_argument("WurlReward: url.algorithm is not wurl");
+  check_reward_config(config, Algorithm::Wurl, "wurl", "WurlReward");
   if (nodes < 1) throw std::invalid_argument("WurlReward: nodes must be >= 1");
   return config;
 }
