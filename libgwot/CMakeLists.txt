@@ -1,6 +1,7 @@
 # libgwot: the library. Sources are listed explicitly so a new file is a deliberate change.
 set(GWOT_SOURCES
   src/validate.cpp
+  src/enum_names.cpp
   src/sinkhorn.cpp
   src/assignment.cpp
   src/assignment_jv.cpp

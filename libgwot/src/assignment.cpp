@@ -15,16 +15,6 @@
 
 namespace gwot {
 
-std::string_view to_string(AssignmentAlgorithm a) noexcept {
-  switch (a) {
-    case AssignmentAlgorithm::Auto: return "auto";
-    case AssignmentAlgorithm::JonkerVolgenant: return "jonker_volgenant";
-    case AssignmentAlgorithm::ShortestAugmentingPath: return "shortest_augmenting_path";
-    case AssignmentAlgorithm::Hungarian: return "hungarian";
-  }
-  return "unknown";
-}
-
 namespace {
 
 std::string shape_string(Index nr, Index nc) {

@@ -39,28 +39,6 @@
 
 namespace gwot {
 
-std::string_view to_string(BatchedSolver s) noexcept {
-  switch (s) {
-    case BatchedSolver::Proximal: return "proximal";
-    case BatchedSolver::Entropic: return "entropic";
-  }
-  return "unknown";
-}
-std::string_view to_string(BatchedStopping s) noexcept {
-  switch (s) {
-    case BatchedStopping::PerProblem: return "per_problem";
-    case BatchedStopping::BatchWide: return "batch_wide";
-  }
-  return "unknown";
-}
-std::string_view to_string(BatchedNumerics n) noexcept {
-  switch (n) {
-    case BatchedNumerics::Safe: return "safe";
-    case BatchedNumerics::Reference: return "reference";
-  }
-  return "unknown";
-}
-
 bool BatchedGWOptions::is_valid(std::string* why) const {
   return detail::option_finite_positive(why, "beta", beta) &&
          detail::option_at_least(why, "outer_iter", outer_iter, 1) &&

@@ -325,13 +325,4 @@ template void write_matrix_market<double>(const std::string&, const SparseMatrix
 template void write_matrix_market<float>(const std::string&, const SparseMatrix<float>&,
                                          const MatrixMarketWriteOptions&);
 
-std::string_view to_string(MatrixMarketField f) noexcept {
-  switch (f) {
-    case MatrixMarketField::Real: return "real";
-    case MatrixMarketField::Integer: return "integer";
-    case MatrixMarketField::Pattern: return "pattern";
-  }
-  return "unknown";
-}
-
 }  // namespace gwot

@@ -16,22 +16,6 @@
 
 namespace gwot {
 
-std::string_view to_string(MatchingRounding r) noexcept {
-  switch (r) {
-    case MatchingRounding::Assignment: return "assignment";
-    case MatchingRounding::Greedy: return "greedy";
-  }
-  return "unknown";
-}
-
-std::string_view to_string(MatchingPrecision p) noexcept {
-  switch (p) {
-    case MatchingPrecision::Double: return "double";
-    case MatchingPrecision::Float: return "float";
-  }
-  return "unknown";
-}
-
 bool GraphMatchingOptions::is_valid(std::string* why) const {
   auto bad = [why](std::string m) { return detail::invalid_option(why, std::move(m)); };
   if (!(beta > 0) || !std::isfinite(beta))

@@ -14,14 +14,6 @@
 
 namespace gwot {
 
-std::string_view to_string(GraphSetValue v) noexcept {
-  switch (v) {
-    case GraphSetValue::Squared: return "squared";
-    case GraphSetValue::Root: return "root";
-  }
-  return "unknown";
-}
-
 bool GraphSetOptions::is_valid(std::string* why) const {
   return detail::option_nested(why, "gw", gw) &&
          (!matching_gw || detail::option_nested(why, "matching_gw", *matching_gw));

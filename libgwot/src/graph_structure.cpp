@@ -10,14 +10,6 @@
 
 namespace gwot {
 
-std::string_view to_string(NodeWeighting w) noexcept {
-  switch (w) {
-    case NodeWeighting::Uniform: return "uniform";
-    case NodeWeighting::Degree: return "degree";
-  }
-  return "unknown";
-}
-
 template <class Scalar>
 SparseMatrix<Scalar> symmetrize(const SparseMatrix<Scalar>& A) {
   if (A.rows() != A.cols())

@@ -8,17 +8,6 @@
 
 namespace gwot {
 
-std::string_view to_string(GWLoss loss) noexcept { return loss == GWLoss::Square ? "square" : "kl"; }
-std::string_view to_string(EntropicSolver s) noexcept { return s == EntropicSolver::PGD ? "PGD" : "PPA"; }
-std::string_view to_string(Symmetry s) noexcept {
-  switch (s) {
-    case Symmetry::Auto: return "auto";
-    case Symmetry::Symmetric: return "symmetric";
-    case Symmetry::Asymmetric: return "asymmetric";
-  }
-  return "unknown";
-}
-
 bool GromovOptions::is_valid(std::string* why) const {
   return detail::option_at_least(why, "max_iter", max_iter, 1) &&
          detail::option_finite_nonnegative(why, "tol_rel", tol_rel) &&

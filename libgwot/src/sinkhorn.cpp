@@ -16,25 +16,6 @@
 
 namespace gwot {
 
-std::string_view to_string(SinkhornMethod m) noexcept {
-  switch (m) {
-    case SinkhornMethod::Auto: return "auto";
-    case SinkhornMethod::Kernel: return "kernel";
-    case SinkhornMethod::Log: return "log";
-    case SinkhornMethod::EpsilonScaling: return "epsilon_scaling";
-  }
-  return "unknown";
-}
-
-std::string_view to_string(MarginalNorm n) noexcept {
-  switch (n) {
-    case MarginalNorm::L1: return "l1";
-    case MarginalNorm::L2: return "l2";
-    case MarginalNorm::Linf: return "linf";
-  }
-  return "unknown";
-}
-
 bool SinkhornOptions::is_valid(std::string* why) const {
   // epsilon_scaling_threshold may be +inf: Auto then never picks epsilon scaling.
   return detail::option_at_least(why, "max_iter", max_iter, 1) &&

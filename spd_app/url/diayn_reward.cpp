@@ -14,18 +14,8 @@ namespace spd::url {
 
 namespace bin = spd::marl::bin;
 
-namespace {
-
-const UrlConfig& checked(const UrlConfig& config, int nodes) {
-  check_reward_config(config, Algorithm::Diayn, "diayn", "DiaynDiscriminatorReward");
-  if (nodes < 1) throw std::invalid_argument("DiaynDiscriminatorReward: nodes must be >= 1");
-  return config;
-}
-
-}  // namespace
-
 DiaynDiscriminatorReward::DiaynDiscriminatorReward(const UrlConfig& config, int nodes)
-    : config_(checked(config, nodes)), nodes_(nodes), cache_(2 * nodes, config.cache_size),
+    : config_(checked_reward_config(config, nodes, Algorithm::Diayn, "diayn", "DiaynDiscriminatorReward")), nodes_(nodes), cache_(2 * nodes, config.cache_size),
       last_loss_(std::numeric_limits<double>::quiet_NaN()) {}
 
 DiaynDiscriminatorReward::DiaynDiscriminatorReward(const UrlConfig& config, int nodes, std::mt19937_64& init_rng) : DiaynDiscriminatorReward(config, nodes) {

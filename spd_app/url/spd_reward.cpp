@@ -37,8 +37,8 @@ namespace {
 // Checked before any member is built, so a bad config is reported by its key rather than by
 // whichever member fails first.
 const UrlConfig& checked(const UrlConfig& config, int nodes) {
-  check_reward_config(config, Algorithm::Spd, "spd", "SpdReward");
-  if (nodes < 1 || nodes > 16)
+  checked_reward_config(config, nodes, Algorithm::Spd, "spd", "SpdReward");
+  if (nodes > 16)
     throw std::invalid_argument("SpdReward: graphs of " + std::to_string(nodes) +
                                 " nodes (the batched GW solver takes 1 to 16)");
   return config;

@@ -9,10 +9,13 @@
 
 namespace spd::url {
 
-void check_reward_config(const UrlConfig& config, Algorithm algorithm, const char* word, const char* who) {
+const UrlConfig& checked_reward_config(const UrlConfig& config, int nodes, Algorithm algorithm, const char* word,
+                                       const char* who) {
   if (std::string why; !config.is_valid(&why)) throw std::invalid_argument(std::string(who) + ": " + why);
   if (config.algorithm != algorithm)
     throw std::invalid_argument(std::string(who) + ": url.algorithm is not " + word);
+  if (nodes < 1) throw std::invalid_argument(std::string(who) + ": nodes must be >= 1");
+  return config;
 }
 
 std::unique_ptr<UnsupervisedReward> make_unsupervised_reward(const UrlConfig& config, int nodes) {

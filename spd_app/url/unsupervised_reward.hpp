@@ -40,9 +40,10 @@ class UnsupervisedReward {
 };
 
 // What every reward's constructor checks first (before any member is built, so a bad config is
-// reported by its key): config is valid and names `algorithm` (`word`, e.g. "spd"). Throws
-// std::invalid_argument "<who>: ..." otherwise.
-void check_reward_config(const UrlConfig& config, Algorithm algorithm, const char* word, const char* who);
+// reported by its key): config is valid and names `algorithm` (`word`, e.g. "spd"), and graphs
+// have nodes >= 1. Throws std::invalid_argument "<who>: ..." otherwise; returns config.
+const UrlConfig& checked_reward_config(const UrlConfig& config, int nodes, Algorithm algorithm, const char* word,
+                                       const char* who);
 
 // The algorithm of config.algorithm for Z skills and graphs of `nodes` nodes.
 std::unique_ptr<UnsupervisedReward> make_unsupervised_reward(const UrlConfig& config, int nodes);

@@ -11,18 +11,8 @@ namespace spd::url {
 
 namespace bin = spd::marl::bin;
 
-namespace {
-
-const UrlConfig& checked(const UrlConfig& config, int nodes) {
-  check_reward_config(config, Algorithm::Wurl, "wurl", "WurlReward");
-  if (nodes < 1) throw std::invalid_argument("WurlReward: nodes must be >= 1");
-  return config;
-}
-
-}  // namespace
-
 WurlReward::WurlReward(const UrlConfig& config, int nodes)
-    : config_(checked(config, nodes)), nodes_(nodes), caches_(config.skills, 2 * nodes, config.cache_size) {}
+    : config_(checked_reward_config(config, nodes, Algorithm::Wurl, "wurl", "WurlReward")), nodes_(nodes), caches_(config.skills, 2 * nodes, config.cache_size) {}
 
 void WurlReward::observe(int skill, std::span<const float> positions) { caches_.push(skill, positions); }
 

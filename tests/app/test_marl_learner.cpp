@@ -7,6 +7,7 @@
 
 #include "marl/qmix_learner.hpp"
 #include "marl/trainer.hpp"
+#include "tiny_qmix.hpp"
 #include "toy_env.hpp"
 
 using namespace spd;
@@ -41,13 +42,14 @@ TEST_CASE("marl: TD(lambda) targets equal the forward-view lambda-return") {
 }
 
 namespace {
+// tiny_qmix's widths with a narrower hypernetwork, a larger batch and buffer, and the default
+// target cadence.
 marl::QmixConfig tiny_config() {
-  marl::QmixConfig c;
-  c.rnn_hidden_dim = 8;
-  c.mixing_embed_dim = 4;
+  marl::QmixConfig c = spd::test::tiny_qmix();
   c.hypernet_embed = 6;
   c.batch_size = 4;
   c.buffer_size = 50;
+  c.target_update_interval = marl::QmixConfig{}.target_update_interval;
   return c;
 }
 
