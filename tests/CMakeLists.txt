@@ -8,6 +8,7 @@ add_executable(gwot_tests
   test_emd.cpp
   test_gromov.cpp
   test_graph.cpp
+  test_graph_io.cpp
   test_batched.cpp
   test_enum_names.cpp
 )

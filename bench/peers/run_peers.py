@@ -1,6 +1,10 @@
 #!/usr/bin/python3
 """Side-by-side peer benchmarks of libgwot against POT and SciPy.
 
+(One driver of about 700 lines on purpose: every peer comparison shares the problem
+generation, the binary hand-over to gwot_peer, the timing protocol and the table format, so a
+ratio in docs/benchmarks.md is measured the same way whichever section it comes from.)
+
 Each problem is generated once with NumPy from a fixed seed, written as raw little-endian
 binary files for the C++ driver gwot_peer (bench/peers/gwot_peer.cpp), and solved by both
 sides in the same run of this script:

@@ -1,6 +1,8 @@
 // SPD's pseudo-rewards against a brute-force reference: a direct proximal GW solver (the
 // reference algorithm, one problem at a time), every injective matching enumerated, k* by
 // exhaustive search; the ablations; declining; checkpoints; determinism.
+// (Over 600 lines as one concept: the reward and the brute-force reference it is checked
+// against live together, so every case reads against the same transcription.)
 #include <doctest/doctest.h>
 
 #include <algorithm>
