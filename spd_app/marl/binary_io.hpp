@@ -1,6 +1,7 @@
 #pragma once
-// Little binary readers and writers for checkpoints: fixed-width scalars and float arrays with a
-// length prefix. Readers throw std::runtime_error on a short stream, naming what was being read.
+// Checkpoint sections: the project's binary codec (nn/binary_io.hpp) with u64 length prefixes
+// for arrays and strings and a tag string at the start of each section. Readers throw
+// std::runtime_error "checkpoint: ..." naming what was being read.
 #include <cstdint>
 #include <istream>
 #include <ostream>
@@ -12,51 +13,53 @@
 #include <vector>
 
 #include "envs/generator.hpp"
+#include "nn/binary_io.hpp"
 
 namespace spd::marl::bin {
+
+inline nn::detail::BinaryReader reader(std::istream& in) { return nn::detail::BinaryReader(in, "checkpoint"); }
 
 template <class T>
 void write(std::ostream& out, const T& v) {
   static_assert(std::is_trivially_copyable_v<T>);
-  out.write(reinterpret_cast<const char*>(&v), sizeof(T));
+  nn::detail::BinaryWriter(out).number(v);
 }
 
 template <class T>
 T read(std::istream& in, const char* what) {
   static_assert(std::is_trivially_copyable_v<T>);
-  T v{};
-  if (!in.read(reinterpret_cast<char*>(&v), sizeof(T)))
-    throw std::runtime_error(std::string("checkpoint truncated while reading ") + what);
-  return v;
+  return reader(in).number<T>(what);
 }
 
 template <class T>
 void write_vector(std::ostream& out, const std::vector<T>& v) {
+  static_assert(std::is_trivially_copyable_v<T>);
   write<std::uint64_t>(out, v.size());
-  if (!v.empty()) out.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * sizeof(T)));
+  nn::detail::BinaryWriter(out).bytes(v.data(), v.size() * sizeof(T));
 }
 
 template <class T>
 std::vector<T> read_vector(std::istream& in, const char* what, std::uint64_t max_size = (1ull << 36)) {
-  const auto n = read<std::uint64_t>(in, what);
-  if (n > max_size) throw std::runtime_error(std::string("checkpoint corrupt: implausible size of ") + what);
+  static_assert(std::is_trivially_copyable_v<T>);
+  nn::detail::BinaryReader r = reader(in);
+  const auto n = r.number<std::uint64_t>(what);
+  if (n > max_size) r.fail(std::string("implausible size of ") + what);
   std::vector<T> v(static_cast<std::size_t>(n));
-  if (n > 0 && !in.read(reinterpret_cast<char*>(v.data()), std::streamsize(n * sizeof(T))))
-    throw std::runtime_error(std::string("checkpoint truncated while reading ") + what);
+  r.bytes(reinterpret_cast<char*>(v.data()), v.size() * sizeof(T), what);
   return v;
 }
 
 inline void write_string(std::ostream& out, const std::string& s) {
   write<std::uint64_t>(out, s.size());
-  out.write(s.data(), std::streamsize(s.size()));
+  nn::detail::BinaryWriter(out).bytes(s.data(), s.size());
 }
 
 inline std::string read_string(std::istream& in, const char* what) {
-  const auto n = read<std::uint64_t>(in, what);
-  if (n > (1ull << 30)) throw std::runtime_error(std::string("checkpoint corrupt: implausible size of ") + what);
+  nn::detail::BinaryReader r = reader(in);
+  const auto n = r.number<std::uint64_t>(what);
+  if (n > (1ull << 30)) r.fail(std::string("implausible size of ") + what);
   std::string s(static_cast<std::size_t>(n), '\0');
-  if (n > 0 && !in.read(s.data(), std::streamsize(n)))
-    throw std::runtime_error(std::string("checkpoint truncated while reading ") + what);
+  r.bytes(s.data(), s.size(), what);
   return s;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// The little binary format of parameter files and optimiser states (internal to spd_nn):
-// an 8-byte magic, a u32 version, then little-endian u32/u64 integers, length-prefixed names
-// and raw float32 data. Reads throw std::runtime_error naming what was being read.
+// The project's one binary codec: raw little-endian numbers and bytes, reads that throw
+// std::runtime_error naming what was being read. Parameter files and optimiser states use it
+// with an 8-byte magic, a u32 version, u32-length names and float32 data; checkpoint sections
+// (marl/binary_io.hpp) with u64 lengths and a tag string per section.
 #include <bit>
 #include <cstdint>
 #include <istream>
@@ -39,9 +40,9 @@ class BinaryWriter {
     number<std::uint64_t>(static_cast<std::uint64_t>(m.rows()));
     number<std::uint64_t>(static_cast<std::uint64_t>(m.cols()));
   }
-  void data(const Matrix& m) {
-    out_.write(reinterpret_cast<const char*>(m.data()),
-               static_cast<std::streamsize>(sizeof(float) * static_cast<std::size_t>(m.size())));
+  void data(const Matrix& m) { bytes(m.data(), sizeof(float) * static_cast<std::size_t>(m.size())); }
+  void bytes(const void* src, std::size_t n) {
+    out_.write(static_cast<const char*>(src), static_cast<std::streamsize>(n));
   }
   // Throws when the stream failed (full disk, closed file).
   void finish(const std::string& what) {
@@ -61,7 +62,7 @@ class BinaryReader {
   }
   void magic(const char (&m)[9], const char* kind) {
     char got[8];
-    raw(got, 8, "the header");
+    bytes(got, 8, "the header");
     if (std::string(got, 8) != std::string(m, 8)) fail(std::string("not ") + kind + " (bad magic)");
   }
   // Checks what BinaryWriter::header wrote; `kind` names the file in messages ("an Adam state").
@@ -73,14 +74,14 @@ class BinaryReader {
   template <class T>
   T number(const std::string& context) {
     T v{};
-    raw(reinterpret_cast<char*>(&v), sizeof v, context);
+    bytes(reinterpret_cast<char*>(&v), sizeof v, context);
     return v;
   }
   std::string string(const std::string& context) {
     const auto n = number<std::uint32_t>(context);
     if (n > (1u << 16)) fail("implausible name length " + std::to_string(n) + " at " + context);
     std::string s(n, '\0');
-    raw(s.data(), n, context);
+    bytes(s.data(), n, context);
     return s;
   }
   // Reads a shape and checks it against the expected one before any data is read, so a
@@ -95,15 +96,15 @@ class BinaryReader {
            std::to_string(expected.cols()) + " here");
   }
   void data(Matrix& m, const std::string& context) {
-    raw(reinterpret_cast<char*>(m.data()), sizeof(float) * static_cast<std::size_t>(m.size()),
-        context);
+    bytes(reinterpret_cast<char*>(m.data()), sizeof(float) * static_cast<std::size_t>(m.size()),
+          context);
   }
-
- private:
-  void raw(char* dst, std::size_t n, const std::string& context) {
+  void bytes(char* dst, std::size_t n, const std::string& context) {
     in_.read(dst, static_cast<std::streamsize>(n));
     if (static_cast<std::size_t>(in_.gcount()) != n) fail("truncated stream while reading " + context);
   }
+
+ private:
   std::istream& in_;
   std::string what_;
 };
