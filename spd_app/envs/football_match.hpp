@@ -77,9 +77,7 @@ class Match {
   void run_frames(int frames, std::mt19937_64& rng);
 
   const Player& player(int i) const { return players_[static_cast<std::size_t>(i)]; }
-  Player& player_mut(int i) { return players_[static_cast<std::size_t>(i)]; }
   const BallState& ball() const { return ball_; }
-  BallState& ball_mut() { return ball_; }
   const Controller& controller(int i) const { return ctl_[static_cast<std::size_t>(i)]; }
   bool agent_controlled(int i) const { return i < kNumLeft && settings_.agent_controlled[static_cast<std::size_t>(i)]; }
   double time() const { return time_; }
@@ -91,9 +89,7 @@ class Match {
   int owner_player() const { return owner_; }
   int owner_team() const { return owner_ < 0 ? -1 : team_of(owner_); }
   int holder() const { return holder_; }  // the player the ball is attached to (dribble/hands)
-  int last_toucher() const { return last_toucher_; }
   int designated() const { return designated_; }  // match-designated possession player (10.3)
-  double time_to_ball(int i) const { return ttb_[static_cast<std::size_t>(i)]; }
   int last_pass_receiver() const { return last_receiver_; }
   static int team_of(int i) { return i < kNumLeft ? 0 : 1; }
   // 10.1 for player i (ignoring the last-toucher part of 4.2).

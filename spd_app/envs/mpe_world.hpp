@@ -68,9 +68,6 @@ class MpeWorld {
   // The action force of entity i for the next step: action_direction(action) * accel.
   // Only movable entities feel it. Throws std::invalid_argument for an action outside [0, 5).
   void set_action(int i, int action);
-  // The raw action force (continuous control, tests).
-  void set_action_force(int i, Vec2 u) { u_[static_cast<std::size_t>(i)] = u; }
-  Vec2 action_force(int i) const { return u_[static_cast<std::size_t>(i)]; }
   // Clears every action force to zero (the no-op).
   void clear_actions();
 

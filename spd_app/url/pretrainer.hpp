@@ -49,7 +49,6 @@ class Pretrainer {
   bool test_due(long long interval) const { return !tested_once_ || t_env_ - last_test_t_ >= interval; }
 
   int skills() const { return static_cast<int>(skills_.size()); }
-  int current_skill() const { return current_; }
   long long t_env() const { return t_env_; }
   long long episodes() const { return episode_; }
   double epsilon() const { return schedule_.at(t_env_); }

@@ -27,8 +27,6 @@ class WurlReward final : public UnsupervisedReward {
   void load(std::istream& in) override;
 
   const SkillCaches& caches() const { return caches_; }
-  // cost[k][t] of the last rewarded segment, k over all skills (the segment's own skill empty).
-  const std::vector<std::vector<double>>& last_costs() const { return costs_; }
 
  private:
   UrlConfig config_;
