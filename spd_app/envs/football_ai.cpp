@@ -26,8 +26,7 @@ void Match::run_to(int i, Vec2 target, double speed) {
   p.want_speed = snap_speed(speed, p.stats.max_speed);
 }
 
-void Match::ai_keeper(int i, std::mt19937_64& rng) {
-  (void)rng;
+void Match::ai_keeper(int i) {
   const Player& p = player(i);
   const std::size_t side = static_cast<std::size_t>(p.team);
   const double s = p.team == 0 ? -1.0 : 1.0;  // the x sign of his own goal

@@ -235,7 +235,7 @@ void Match::decide(int i, std::mt19937_64& rng) {
   if (agent_controlled(i)) {
     agent_decide(i);
   } else if (p.keeper()) {
-    ai_keeper(i, rng);
+    ai_keeper(i);
   } else if (p.team == 1) {
     ai_centre_back(i, rng);
   } else {

@@ -126,7 +126,7 @@ class Match {
   double keeper_reach(int k) const;
   bool in_own_box(int i) const;
   // AI (football_ai.cpp).
-  void ai_keeper(int i, std::mt19937_64& rng);
+  void ai_keeper(int i);
   void ai_centre_back(int i, std::mt19937_64& rng);
   void ai_support(int i);
   void ai_with_ball(int i);
