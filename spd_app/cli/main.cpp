@@ -6,12 +6,15 @@
 
 #include <exception>
 #include <filesystem>
+#include <initializer_list>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <gwot/batched.hpp>
 #include <gwot/version.hpp>
 
 #include "cli/command_config.hpp"
@@ -42,11 +45,32 @@ struct RunArgs {
   bool resume = false;
 };
 
+// The words of a gwot enum's values (gwot::to_string, so no other code spells them), for a
+// CLI11 check, and the value of a word that check accepted.
+template <class E>
+std::vector<std::string> enum_words(std::initializer_list<E> values) {
+  std::vector<std::string> words;
+  for (E v : values) words.emplace_back(gwot::to_string(v));
+  return words;
+}
+template <class E>
+E enum_value(const std::string& word, std::initializer_list<E> values) {
+  for (E v : values)
+    if (gwot::to_string(v) == word) return v;
+  throw std::logic_error("enum_value: '" + word + "' passed the command line's check but names no value");
+}
+
+constexpr std::initializer_list<gwot::BatchedNumerics> kNumerics = {gwot::BatchedNumerics::Safe,
+                                                                    gwot::BatchedNumerics::Reference};
+constexpr std::initializer_list<gwot::BatchedStopping> kStopping = {gwot::BatchedStopping::PerProblem,
+                                                                    gwot::BatchedStopping::BatchWide};
+
 struct EvaluateArgs {
   std::vector<std::string> runs;
   int episodes = 50, dsr_steps = 1000, dsp_repeats = 150, dsp_samples = 25, threads = 0;
   std::string seed, out, json;  // seed: empty for each run's run.seed
-  std::string gw_numerics = "safe", gw_stopping = "per_problem";
+  std::string gw_numerics{gwot::to_string(gwot::BatchedNumerics::Safe)};
+  std::string gw_stopping{gwot::to_string(gwot::BatchedStopping::PerProblem)};
   bool force = false;
 };
 
@@ -109,10 +133,8 @@ int evaluate_command(const EvaluateArgs& args) {
   request.options.dsp.repeats = args.dsp_repeats;
   request.options.dsp.samples = args.dsp_samples;
   request.options.dsp.set.gw.num_threads = args.threads;
-  request.options.dsp.set.gw.numerics =
-      args.gw_numerics == "reference" ? gwot::BatchedNumerics::Reference : gwot::BatchedNumerics::Safe;
-  request.options.dsp.set.gw.stopping =
-      args.gw_stopping == "batch_wide" ? gwot::BatchedStopping::BatchWide : gwot::BatchedStopping::PerProblem;
+  request.options.dsp.set.gw.numerics = enum_value(args.gw_numerics, kNumerics);
+  request.options.dsp.set.gw.stopping = enum_value(args.gw_stopping, kStopping);
   request.seed = parse_seed_option(args.seed, "--seed");
   request.out = args.out;
   request.json = args.json;
@@ -205,11 +227,11 @@ int run(int argc, char** argv) {
                        "numerics of d_sp's GW solver: safe, or reference (the SPD code's +1e-10 guards, under "
                        "which large graphs collapse to 0); the other is reported beside it")
       ->capture_default_str()
-      ->check(CLI::IsMember({"safe", "reference"}));
+      ->check(CLI::IsMember(enum_words(kNumerics)));
   evaluate->add_option("--gw-stopping", evaluate_args.gw_stopping,
                        "d_sp's GW stopping: per_problem, or batch_wide (the SPD code's; slower)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"per_problem", "batch_wide"}));
+      ->check(CLI::IsMember(enum_words(kStopping)));
   evaluate->add_option("--seed", evaluate_args.seed, "evaluation seed (default: each run's run.seed)");
   evaluate->add_option("--threads", evaluate_args.threads, "worker threads (0 = all cores)")
       ->capture_default_str()
