@@ -182,6 +182,10 @@ TEST_CASE("matrix market: bad files give clear errors naming the file and line")
   CHECK(contains(m, "line 2"));
   CHECK(contains(m, "malformed size line"));
   CHECK(contains(err("negsize.mtx", hdr + "-3 3 1\n"), "negative size"));
+  // A size line beyond memory is refused by its numbers (it used to end in std::bad_alloc).
+  m = err("huge.mtx", hdr + "99999999999 99999999999 1\n1 1 1.0\n");
+  CHECK(contains(m, "line 2"));
+  CHECK(contains(m, "99999999999 x 99999999999 matrix is too large"));
   CHECK(contains(err("toomany.mtx", hdr + "2 2 5\n"), "5 entries declared"));
   CHECK(contains(err("symrect.mtx", "%%MatrixMarket matrix coordinate real symmetric\n2 3 0\n"), "square"));
   m = err("range.mtx", hdr + "3 3 2\n1 1 1\n4 1 1\n");

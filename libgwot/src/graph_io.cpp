@@ -11,16 +11,28 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <new>
 #include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <unistd.h>
 
 #include "gwot/graph_io.hpp"
 #include "validate.hpp"
 
 namespace gwot {
 namespace {
+
+// This machine's physical memory in bytes, 0 where the system does not say.
+double physical_memory_bytes() {
+#if defined(_SC_PHYS_PAGES) && defined(_SC_PAGE_SIZE)
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  if (pages > 0 && page > 0) return double(pages) * double(page);
+#endif
+  return 0.0;
+}
 
 [[noreturn]] void fail_file(const char* function, const std::string& path, const std::string& what) {
   detail::throw_invalid(function, "file '" + path + "': " + what);
@@ -141,6 +153,24 @@ SparseMatrix<Scalar> read_matrix_market(const std::string& path) {
     fail_line(fn, path, lineno,
               "a " + sym_s + " matrix must be square, but the size line says " +
                   std::to_string(rows) + " x " + std::to_string(cols));
+  // The compressed matrix holds rows + 1 offsets whatever the entries, so a size line beyond
+  // what fits in memory must be refused here, by its numbers, not by std::bad_alloc later.
+  constexpr long long kMaxDimension = (1LL << 31) - 1;
+  if (rows > kMaxDimension || cols > kMaxDimension)
+    fail_line(fn, path, lineno,
+              "a " + std::to_string(rows) + " x " + std::to_string(cols) +
+                  " matrix is too large (at most " + std::to_string(kMaxDimension) + " rows and columns)");
+  // Building the compressed matrix takes a row-offset and a column-count array (twice, with the
+  // transposed temporary of setFromTriplets) whatever the entries; over half the machine's
+  // memory for those would leave no room for the solvers, and a zero-filled allocation that size
+  // can end in the OOM killer rather than in std::bad_alloc.
+  if (const double need = 2.0 * double(rows + cols + 2) * sizeof(Index), have = physical_memory_bytes();
+      have > 0 && need > have / 2)
+    fail_line(fn, path, lineno,
+              "a " + std::to_string(rows) + " x " + std::to_string(cols) + " matrix needs " +
+                  std::to_string(static_cast<long long>(need / 1e9)) +
+                  " GB for its offsets alone, more than half of this machine's " +
+                  std::to_string(static_cast<long long>(have / 1e9)) + " GB of memory");
   const double cells = double(rows) * double(cols);
   if (coordinate && double(nnz) > cells)
     fail_line(fn, path, lineno,
@@ -229,10 +259,16 @@ SparseMatrix<Scalar> read_matrix_market(const std::string& path) {
               "has " + std::to_string(count) + " entries but the size line declares " +
                   std::to_string(expected) + " (truncated file?)");
 
-  SparseMatrix<Scalar> A{Index(rows), Index(cols)};
-  A.setFromTriplets(trip.begin(), trip.end());
-  A.makeCompressed();
-  return A;
+  try {
+    SparseMatrix<Scalar> A{Index(rows), Index(cols)};
+    A.setFromTriplets(trip.begin(), trip.end());
+    A.makeCompressed();
+    return A;
+  } catch (const std::bad_alloc&) {
+    fail_file(fn, path,
+              "not enough memory for the " + std::to_string(rows) + " x " + std::to_string(cols) +
+                  " matrix its size line declares");
+  }
 }
 
 template <class Scalar>

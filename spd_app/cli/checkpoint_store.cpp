@@ -178,6 +178,30 @@ std::vector<long long> CheckpointStore::steps() const {
   return found;
 }
 
+std::optional<NewestCheckpoint> CheckpointStore::load_newest_valid() const {
+  std::vector<long long> all;  // every step_<N>/, complete or not: a damaged one is reported
+  std::error_code ec;
+  if (fs::is_directory(dir_, ec))
+    for (const auto& entry : fs::directory_iterator(dir_, ec))
+      if (const auto step = parse_step_name(entry.path().filename().string()); step && entry.is_directory(ec))
+        all.push_back(*step);
+  if (all.empty()) return std::nullopt;
+  std::sort(all.rbegin(), all.rend());
+  NewestCheckpoint found;
+  for (const long long step : all) {
+    try {
+      found.blobs = load(step);
+      found.step = step;
+      return found;
+    } catch (const std::exception& e) {
+      found.skipped.push_back(step_name(step) + ": " + e.what());
+    }
+  }
+  std::string list;
+  for (const std::string& s : found.skipped) list += "\n  " + s;
+  throw std::runtime_error("no checkpoint in '" + dir_.string() + "' can be loaded (nothing was deleted):" + list);
+}
+
 std::optional<long long> CheckpointStore::latest() const {
   const auto all = steps();
   if (all.empty()) return std::nullopt;

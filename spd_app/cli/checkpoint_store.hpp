@@ -13,6 +13,13 @@ namespace spd::cli {
 // Blob name -> bytes. Names: letters, digits, _ - . (not starting with '.'), not "MANIFEST".
 using CheckpointBlobs = std::map<std::string, std::string>;
 
+// What load_newest_valid found: the checkpoint it loaded, and the newer ones it passed over.
+struct NewestCheckpoint {
+  long long step = 0;
+  CheckpointBlobs blobs;
+  std::vector<std::string> skipped;  // "step_<N>: <why>", newest first
+};
+
 class CheckpointStore {
  public:
   // dir is created on the first save; keep >= 1 is how many complete checkpoints survive.
@@ -30,6 +37,11 @@ class CheckpointStore {
   // The blobs of step_<step>/, checked against the MANIFEST (sizes and hashes); throws
   // std::runtime_error naming the checkpoint when it is missing, incomplete or corrupt.
   CheckpointBlobs load(long long step) const;
+  // Resume's one rule for damage: tries every step_<N>/ newest first and returns the first that
+  // loads (MANIFEST, sizes and hashes check), with why each newer one did not. nullopt when
+  // there is no step_<N>/ at all; throws std::runtime_error naming every one and its problem
+  // when none loads. Deletes nothing.
+  std::optional<NewestCheckpoint> load_newest_valid() const;
 
   const std::filesystem::path& dir() const { return dir_; }
   int keep() const { return keep_; }

@@ -57,25 +57,27 @@ void apply_threads(const RunConfig& run) {
   }
 }
 
-// The state of the newest complete checkpoint into the task and counters; false when the run has
-// none yet (then the metrics rows written so far are dropped: they are regenerated).
+// The state of the newest checkpoint that loads into the task and counters, saying which newer
+// ones were damaged and skipped (CheckpointStore::load_newest_valid); false when the run has none
+// yet (then the metrics rows written so far are dropped: they are regenerated).
 bool restore_latest(RunDirectory& dir, TrainingTask& task, LoopCounters& counters) {
-  const auto latest = dir.checkpoints().latest();
-  if (!latest) {
+  const std::optional<NewestCheckpoint> found = dir.checkpoints().load_newest_valid();
+  if (!found) {
     dir.metrics().truncate(0);
-    dir.log().log("resume: no complete checkpoint yet, starting from the beginning");
+    dir.log().log("resume: no checkpoint yet, starting from the beginning");
     return false;
   }
-  const CheckpointBlobs blobs = dir.checkpoints().load(*latest);
+  for (const std::string& why : found->skipped) dir.log().log("resume: skipped the damaged checkpoint " + why);
+  const CheckpointBlobs& blobs = found->blobs;
+  const std::string step = "step_" + std::to_string(found->step);
   for (const std::string& name : {task.state_blob(), std::string("loop.json")})
-    if (blobs.find(name) == blobs.end())
-      throw std::runtime_error("checkpoint step_" + std::to_string(*latest) + " lacks " + name);
+    if (blobs.find(name) == blobs.end()) throw std::runtime_error("checkpoint " + step + " lacks " + name);
   std::istringstream in(blobs.at(task.state_blob()));
   task.load_state(in);
   counters = decode_loop_state(blobs.at("loop.json"), [&](const nlohmann::json& j) { task.load_loop(j); });
   dir.metrics().truncate(counters.metrics_rows);
-  dir.log().log("resumed from checkpoint step_" + std::to_string(*latest) + " at t_env " +
-                std::to_string(task.t_env()) + " (" + std::to_string(counters.metrics_rows) + " metrics rows kept)");
+  dir.log().log("resumed from checkpoint " + step + " at t_env " + std::to_string(task.t_env()) + " (" +
+                std::to_string(counters.metrics_rows) + " metrics rows kept)");
   return true;
 }
 

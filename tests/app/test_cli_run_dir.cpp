@@ -18,6 +18,7 @@
 namespace fs = std::filesystem;
 using namespace spd::cli;
 
+using spd::test::has;
 using spd::test::slurp;
 using spd::test::TempDir;
 
@@ -301,4 +302,44 @@ TEST_CASE("cli: an interrupted save is ignored and nothing else is deleted") {
   // A truncated blob makes the checkpoint incomplete, and latest() falls back to the previous one.
   std::ofstream(dir / "step_50" / "a", std::ios::binary | std::ios::trunc) << "fif";
   CHECK(store.latest() == 30);
+}
+
+TEST_CASE("cli: resume's checkpoint is the newest that loads; each damaged newer one is named with its problem") {
+  TempDir tmp;
+  const fs::path dir = tmp.path / "checkpoints";
+  CheckpointStore store(dir, 5);
+  CHECK_FALSE(store.load_newest_valid().has_value());  // no checkpoint at all: start over
+  for (const long long step : {10, 20, 30, 40, 50}) store.save(step, {{"a", "state " + std::to_string(step)}});
+  const auto newest = store.load_newest_valid();
+  REQUIRE(newest.has_value());
+  CHECK(newest->step == 50);
+  CHECK(newest->skipped.empty());
+
+  // Every kind of damage, one per checkpoint from the newest down: each is skipped with its reason.
+  std::ofstream(dir / "step_50" / "a", std::ios::binary | std::ios::trunc) << "sta";           // truncated
+  std::ofstream(dir / "step_40" / "a", std::ios::binary | std::ios::trunc) << "STATE 40";      // altered
+  std::ofstream(dir / "step_30" / "MANIFEST", std::ios::binary | std::ios::trunc) << "junk";   // MANIFEST
+  fs::remove(dir / "step_20" / "a");                                                         // missing
+  const auto found = store.load_newest_valid();
+  REQUIRE(found.has_value());
+  CHECK(found->step == 10);
+  CHECK(found->blobs.at("a") == "state 10");
+  REQUIRE(found->skipped.size() == 4);
+  CHECK(found->skipped[0].rfind("step_50: ", 0) == 0);
+  CHECK(has(found->skipped[0], "blob 'a' is corrupt"));
+  CHECK(found->skipped[1].rfind("step_40: ", 0) == 0);
+  CHECK(has(found->skipped[1], "blob 'a' is corrupt"));
+  CHECK(found->skipped[2].rfind("step_30: ", 0) == 0);
+  CHECK(has(found->skipped[2], "no valid MANIFEST"));
+  CHECK(found->skipped[3].rfind("step_20: ", 0) == 0);
+
+  // None loads: an error naming each, and nothing deleted.
+  std::ofstream(dir / "step_10" / "a", std::ios::binary | std::ios::trunc) << "x";
+  const std::string why = error_of<std::runtime_error>([&] { (void)store.load_newest_valid(); });
+  CHECK(has(why, "no checkpoint in '" + dir.string() + "' can be loaded (nothing was deleted)"));
+  for (const char* step : {"step_10", "step_20", "step_30", "step_40", "step_50"}) {
+    CAPTURE(step);
+    CHECK(has(why, std::string("\n  ") + step + ": "));
+    CHECK(fs::is_directory(dir / step));
+  }
 }

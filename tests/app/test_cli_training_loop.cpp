@@ -166,6 +166,20 @@ TEST_CASE("cli: the training loop's cadence, closing row, checkpoints and models
     CHECK(again.t_env == 110);
     CHECK(slurp(tmp.path / "a" / "log.txt").find("already reached run.t_max = 105 (t_env 110)") != std::string::npos);
   }
+  SUBCASE("a damaged newest checkpoint is skipped, named, and the older one resumes to the same rows") {
+    Seen first;
+    CHECK(run_scripted(loop_config(105), tmp.path / "c", false, first, 70) == 130);  // checkpoints 30, 60, 70
+    const fs::path newest = tmp.path / "c" / "checkpoints" / "step_70";
+    REQUIRE(fs::is_directory(newest));
+    std::ofstream(newest / "scripted.bin", std::ios::binary | std::ios::trunc) << "7";  // truncated
+    Seen second;
+    REQUIRE(run_scripted(loop_config(105), tmp.path / "c", true, second) == 0);
+    const std::string log = slurp(tmp.path / "c" / "log.txt");
+    CHECK(log.find("resume: skipped the damaged checkpoint step_70: checkpoint '") != std::string::npos);
+    CHECK(log.find("blob 'scripted.bin' is corrupt") != std::string::npos);
+    CHECK(log.find("resumed from checkpoint step_60 at t_env 60") != std::string::npos);
+    CHECK(rows_of(tmp.path / "c") == rows_of(tmp.path / "a"));
+  }
   SUBCASE("an interrupt saves a checkpoint; resuming writes the uninterrupted rows") {
     Seen first;
     CHECK(run_scripted(loop_config(105), tmp.path / "b", false, first, 50) == 130);
