@@ -112,6 +112,18 @@ bool is_own_temporary(const std::string& name) {
   throw std::runtime_error("cannot " + what + " '" + path.string() + "': " + std::strerror(error));
 }
 
+// Steps of every step_<N>/ directory in dir, complete or not, ascending.
+std::vector<long long> step_dirs(const fs::path& dir) {
+  std::vector<long long> found;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return found;
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    if (const auto step = parse_step_name(entry.path().filename().string()); step && entry.is_directory(ec))
+      found.push_back(*step);
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
 }  // namespace
 
 CheckpointStore::CheckpointStore(fs::path dir, int keep) : dir_(std::move(dir)), keep_(keep) {
@@ -167,28 +179,17 @@ void CheckpointStore::save(long long step, const CheckpointBlobs& blobs) {
 }
 
 std::vector<long long> CheckpointStore::steps() const {
-  std::vector<long long> found;
-  std::error_code ec;
-  if (!fs::is_directory(dir_, ec)) return found;
-  for (const auto& entry : fs::directory_iterator(dir_, ec)) {
-    const auto step = parse_step_name(entry.path().filename().string());
-    if (step && entry.is_directory(ec) && complete(entry.path(), *step)) found.push_back(*step);
-  }
-  std::sort(found.begin(), found.end());
+  std::vector<long long> found = step_dirs(dir_);
+  std::erase_if(found, [&](long long step) { return !complete(dir_ / step_name(step), step); });
   return found;
 }
 
 std::optional<NewestCheckpoint> CheckpointStore::load_newest_valid() const {
-  std::vector<long long> all;  // every step_<N>/, complete or not: a damaged one is reported
-  std::error_code ec;
-  if (fs::is_directory(dir_, ec))
-    for (const auto& entry : fs::directory_iterator(dir_, ec))
-      if (const auto step = parse_step_name(entry.path().filename().string()); step && entry.is_directory(ec))
-        all.push_back(*step);
+  const std::vector<long long> all = step_dirs(dir_);  // complete or not: a damaged one is reported
   if (all.empty()) return std::nullopt;
-  std::sort(all.rbegin(), all.rend());
   NewestCheckpoint found;
-  for (const long long step : all) {
+  for (auto it = all.rbegin(); it != all.rend(); ++it) {
+    const long long step = *it;
     try {
       found.blobs = load(step);
       found.step = step;

@@ -139,13 +139,8 @@ class FinetuneTask final : public RunnerTask<url::Finetuner> {
       log.log("warning: finetune.judge_t < run.test_interval: the choice is made before any test phase "
               "(every score 0: skill " + std::to_string(runner_.label(0)) + " wins)");
   }
-  bool test_if_due(Logger& log) override {
-    if (!runner_.test_due(config_.run.test_interval)) return false;
-    run_tests(log);
-    return true;
-  }
-  bool final_test(bool row_pending, Logger& log) override {
-    if (!row_pending && !runner_.test_due(config_.run.test_interval)) return false;
+  bool test_due() const override { return runner_.test_due(config_.run.test_interval); }
+  bool run_test(Logger& log) override {
     run_tests(log);
     return true;
   }

@@ -72,9 +72,9 @@ class PretrainTask final : public RunnerTask<url::Pretrainer> {
             " agents, episode " + std::to_string(s.episode_limit) + " steps; t_start " +
             std::to_string(config_.url.t_start) + ", t_max " + std::to_string(config_.run.t_max));
   }
+  bool test_due() const override { return runner_.test_due(config_.run.test_interval) && runner_.episodes() > 0; }
   // The test phase's means wait for the next row (rows follow run.log_interval only).
-  bool test_if_due(Logger&) override {
-    if (!runner_.test_due(config_.run.test_interval) || runner_.episodes() == 0) return false;
+  bool run_test(Logger&) override {
     double sum = 0.0, dsum = 0.0;
     int n = 0;
     for (const url::SkillEpisode& e : runner_.test(config_.run.test_nepisode))
@@ -83,7 +83,7 @@ class PretrainTask final : public RunnerTask<url::Pretrainer> {
     test_d_sp_ = n > 0 ? dsum / n : kNaN;
     return false;
   }
-  bool final_test(bool, Logger&) override { return false; }
+  bool closes_with_test() const override { return false; }
   std::optional<double> train_episode(Logger&) override {
     const url::SkillEpisode e = runner_.train_episode();
     SkillWindow& w = window_[std::size_t(e.skill)];

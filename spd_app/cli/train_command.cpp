@@ -83,13 +83,8 @@ class TrainTask final : public RunnerTask<marl::QmixTrainer> {
     log.log("uniformly random policy: mean return " + std::to_string(random_return_) + " over " +
             std::to_string(config_.run.test_nepisode) + " episodes");
   }
-  bool test_if_due(Logger&) override {
-    if (!runner_.test_due(config_.run.test_interval)) return false;
-    test_ = runner_.test(config_.run.test_nepisode);
-    return true;
-  }
-  bool final_test(bool row_pending, Logger&) override {
-    if (!row_pending && !runner_.test_due(config_.run.test_interval)) return false;
+  bool test_due() const override { return runner_.test_due(config_.run.test_interval); }
+  bool run_test(Logger&) override {
     test_ = runner_.test(config_.run.test_nepisode);
     return true;
   }

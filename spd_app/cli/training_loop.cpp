@@ -143,14 +143,18 @@ int run_training_loop(const AppConfig& config, const std::filesystem::path& run_
                     task.command() + " --resume --run-dir " + dir.path().string() + "`");
       return 130;
     }
-    const bool row_now = task.test_if_due(dir.log());
+    const bool row_now = task.test_due() && task.run_test(dir.log());
     if (row_now || task.t_env() - st.last_row_t >= run.log_interval) write_row();
     const std::optional<double> shown = task.train_episode(dir.log());
     progress.update(task.t_env(), shown);
     if (task.t_env() - st.last_ckpt_t >= run.checkpoint_interval) save_checkpoint();
   }
-  const bool row_pending = st.last_row_t != task.t_env();
-  if (task.final_test(row_pending, dir.log()) || row_pending) write_row();
+  bool closing_row = st.last_row_t != task.t_env();
+  if (task.closes_with_test() && (closing_row || task.test_due())) {
+    task.run_test(dir.log());
+    closing_row = true;
+  }
+  if (closing_row) write_row();
   save_checkpoint();
   progress.finish();
   dir.log().log(task.done_line(elapsed(), dir.path()));

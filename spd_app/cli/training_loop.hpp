@@ -23,8 +23,9 @@
 namespace spd::cli {
 
 // What one kind of run supplies to run_training_loop. The loop calls, in this order: (a fresh
-// run) start; then per iteration test_if_due, append_row when a row is due, train_episode; at
-// the end final_test and a last append_row. State the task keeps between rows (statistics of a
+// run) start; then per iteration run_test when test_due, append_row when a row is due,
+// train_episode; at the end the closing test (closes_with_test) and a last append_row. State
+// the task keeps between rows (statistics of a
 // window of episodes) goes through save_loop / load_loop, so a resumed run writes the rows an
 // uninterrupted one would.
 class TrainingTask {
@@ -50,12 +51,14 @@ class TrainingTask {
   // A fresh run's first step (not on resume): describe the run in the log, load starting
   // weights, measure baselines.
   virtual void start(Logger& log) = 0;
-  // Runs a test phase when one is due; true when the task wants a metrics row at once (its
-  // row holds the test's results).
-  virtual bool test_if_due(Logger& log) = 0;
-  // After the last episode: a closing test phase where the task has one and it is warranted
-  // (row_pending: the rows lag the last step). True when it tested (a row follows).
-  virtual bool final_test(bool row_pending, Logger& log) = 0;
+  // Whether a test phase is due now (the task's cadence, run.test_interval).
+  virtual bool test_due() const = 0;
+  // Runs a test phase; true when the task wants a metrics row at once (its row holds the
+  // test's results).
+  virtual bool run_test(Logger& log) = 0;
+  // Whether the run ends with a test phase (when the rows lag the last step or a test is due),
+  // followed by the closing row; otherwise the closing row alone, when the rows lag.
+  virtual bool closes_with_test() const { return true; }
   // One training episode; the value the progress display shows (nullopt keeps the last one).
   virtual std::optional<double> train_episode(Logger& log) = 0;
   // The task's columns of a metrics row, after "step" and "episode" and before "steps_per_s"

@@ -6,7 +6,6 @@
 #include <istream>
 #include <ostream>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>

@@ -49,12 +49,12 @@ class ScriptedTask final : public spd::cli::TrainingTask {
     ++seen_.starts;
     log.log("scripted start");
   }
-  bool test_if_due(Logger&) override {
-    if (t_ - last_test_ < 40) return false;
+  bool test_due() const override { return t_ - last_test_ >= 40; }
+  bool run_test(Logger&) override {
     last_test_ = t_;
     return true;
   }
-  bool final_test(bool row_pending, Logger&) override { return row_pending; }
+  bool closes_with_test() const override { return false; }
   std::optional<double> train_episode(Logger&) override {
     t_ += 10;
     window_sum_ += double(t_);
