@@ -34,3 +34,24 @@ spd_layer(cli spd_url PkgConfig::TOMLPLUSPLUS nlohmann_json::nlohmann_json CLI11
 
 add_executable(spd_app cli/main.cpp)
 target_link_libraries(spd_app PRIVATE spd_cli gwot_build_flags)
+
+# MPI for `mpirun -n R spd_app pretrain` (url.schedule = rounds across ranks; docs/spd_app.md,
+# "Skills in parallel"). AUTO uses Open MPI (libopenmpi-dev) when it is installed; the app builds
+# and runs on one process without it.
+set(GWOT_WITH_MPI AUTO CACHE STRING "spd_app with MPI: AUTO (when found), ON (required) or OFF")
+set_property(CACHE GWOT_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
+if(NOT GWOT_WITH_MPI STREQUAL "OFF")
+  if(GWOT_WITH_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS CXX)
+  else()
+    find_package(MPI QUIET COMPONENTS CXX)
+  endif()
+endif()
+if(MPI_CXX_FOUND)
+  target_link_libraries(spd_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(spd_cli PRIVATE SPD_WITH_MPI=1)
+  message(STATUS "spd_app: with MPI (${MPI_CXX_LIBRARIES})")
+else()
+  message(STATUS "spd_app: without MPI (install libopenmpi-dev for mpirun runs)")
+endif()
+set(SPD_APP_WITH_MPI ${MPI_CXX_FOUND} PARENT_SCOPE)

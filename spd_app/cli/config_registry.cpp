@@ -256,6 +256,7 @@ std::vector<ConfigKey> build_registry() {
   using url::GraphScale;
   using url::WurlRewards;
   using url::SkillOrder;
+  using url::SkillSchedule;
   using url::TargetSampling;
   using url::UrlConfig;
   constexpr auto run = &AppConfig::run;
@@ -355,6 +356,11 @@ std::vector<ConfigKey> build_registry() {
   k.push_back(choice_key("url.skill_order", url, &UrlConfig::skill_order, {"round_robin", "random"},
                          {SkillOrder::RoundRobin, SkillOrder::Random},
                          "which skill plays the next episode: in turn (reference) or drawn uniformly"));
+  k.push_back(choice_key("url.schedule", url, &UrlConfig::schedule, {"sequential", "rounds"},
+                         {SkillSchedule::Sequential, SkillSchedule::Rounds},
+                         "one skill's episode at a time (reference), or rounds of every skill in parallel"));
+  k.push_back(field_key("url.workers", url, &UrlConfig::workers,
+                        "rounds: threads that play a round's skills (each gets run.threads / workers)"));
   k.push_back(field_key("url.t_start", url, &UrlConfig::t_start,
                         "environment steps (all skills) that only fill the caches before any reward or update"));
   k.push_back(field_key("url.beta_r", url, &UrlConfig::beta_r, "pseudo-reward scale (reference: 1 MPE, 10 football)"));

@@ -11,4 +11,11 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A UsageError that every process of an mpirun job found alike, before any of them started to
+// work: rank 0 reports it and all exit with status 2 (instead of one aborting the others).
+class AllRanksError : public UsageError {
+ public:
+  using UsageError::UsageError;
+};
+
 }  // namespace spd::cli

@@ -4,13 +4,17 @@
 // message names the problem), 1 runtime failure.
 #include <unistd.h>
 
+#include <chrono>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <initializer_list>
+#include <memory>
 #include <iostream>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -23,6 +27,7 @@
 #include "cli/errors.hpp"
 #include "cli/evaluate_command.hpp"
 #include "cli/finetune_command.hpp"
+#include "cli/mpi_processes.hpp"
 #include "cli/plot_command.hpp"
 #include "cli/pretrain_command.hpp"
 #include "cli/render.hpp"
@@ -93,22 +98,74 @@ int train_command(const RunArgs& args) {
   return run_train(resume_config(args.run_dir, args.src.config_file, args.src.env, args.src.overrides), args.run_dir, true);
 }
 
-int pretrain_command(const RunArgs& args) {
-  if (!args.resume) {
-    const AppConfig config = build_command_config(ConfigFor::Pretrain, args.src);
-    const fs::path dir =
-        args.run_dir.empty() ? default_run_dir(config, key_word(config, "url.algorithm")) : fs::path(args.run_dir);
-    check_new_run_dir(dir);  // fail before any work; run_pretrain checks again under its lock
-    return run_pretrain(config, dir, false);
+// Under several processes: the problem rank 0 found (empty: none), on every process, as an
+// AllRanksError, so that all stop together.
+void stop_all_on(spd::ProcessGroup& group, const std::function<void()>& rank0_check) {
+  std::string why;
+  if (group.rank() == 0) try {
+      rank0_check();
+    } catch (const UsageError& e) {
+      why = e.what();
+    }
+  why = group.broadcast(why, 0);
+  if (!why.empty()) throw AllRanksError(why);
+}
+
+// The number of processes fits the configuration (checked on every process alike).
+void check_processes(const AppConfig& config, const spd::ProcessGroup& group) {
+  const int R = group.size(), Z = config.url.skills;
+  if (config.url.schedule != spd::url::SkillSchedule::Rounds)
+    throw AllRanksError("mpirun -n " + std::to_string(R) + " needs url.schedule=rounds (sequential plays one skill at a time)");
+  if (R > Z)
+    throw AllRanksError("mpirun -n " + std::to_string(R) + " for " + std::to_string(Z) +
+                        " skills: each process plays at least one skill (url.skills), so run at most -n " + std::to_string(Z));
+}
+
+// The configuration, built by every process from the same arguments; a problem on any stops all
+// (each process says whether it has one, so none waits for another that gave up).
+AppConfig config_on_all(spd::ProcessGroup* group, const std::function<AppConfig()>& build) {
+  if (!group) return build();
+  AppConfig config;
+  std::string why;
+  try {
+    config = build();
+    check_processes(config, *group);
+  } catch (const UsageError& e) {
+    why = e.what();
   }
-  const AppConfig config = resume_config(args.run_dir, args.src.config_file, args.src.env, args.src.overrides);
-  const std::string algorithm = key_word(config, "url.algorithm");
-  if (!args.src.algo.empty() && args.src.algo != algorithm)
-    throw UsageError("--resume: the run in '" + args.run_dir + "' uses --algo " + algorithm + ", not " + args.src.algo);
-  if (args.src.skills != 0 && args.src.skills != config.url.skills)
-    throw UsageError("--resume: the run in '" + args.run_dir + "' has --skills " + std::to_string(config.url.skills) +
-                     ", not " + std::to_string(args.src.skills));
-  return run_pretrain(config, args.run_dir, true);
+  const std::vector<std::string> all = group->allgather(why);
+  for (std::size_t r = 0; r < all.size(); ++r)
+    if (!all[r].empty()) throw AllRanksError(r == 0 ? all[r] : "rank " + std::to_string(r) + ": " + all[r]);
+  return config;
+}
+
+// group: the MPI ranks of the run (null: this process alone).
+int pretrain_command(const RunArgs& args, spd::ProcessGroup* group) {
+  if (!args.resume) {
+    const AppConfig config = config_on_all(group, [&] { return build_command_config(ConfigFor::Pretrain, args.src); });
+    fs::path dir =
+        args.run_dir.empty() ? default_run_dir(config, key_word(config, "url.algorithm")) : fs::path(args.run_dir);
+    // Fail before any work; run_pretrain checks again under its lock (rank 0 only: it writes, and
+    // its clock names a default directory).
+    if (!group) {
+      check_new_run_dir(dir);
+      return run_pretrain(config, dir, false, group);
+    }
+    dir = group->broadcast(dir.string(), 0);
+    stop_all_on(*group, [&] { check_new_run_dir(dir); });
+    return run_pretrain(config, dir, false, group);
+  }
+  const AppConfig config = config_on_all(group, [&] {
+    AppConfig c = resume_config(args.run_dir, args.src.config_file, args.src.env, args.src.overrides);
+    const std::string algorithm = key_word(c, "url.algorithm");
+    if (!args.src.algo.empty() && args.src.algo != algorithm)
+      throw UsageError("--resume: the run in '" + args.run_dir + "' uses --algo " + algorithm + ", not " + args.src.algo);
+    if (args.src.skills != 0 && args.src.skills != c.url.skills)
+      throw UsageError("--resume: the run in '" + args.run_dir + "' has --skills " + std::to_string(c.url.skills) +
+                       ", not " + std::to_string(args.src.skills));
+    return c;
+  });
+  return run_pretrain(config, args.run_dir, true, group);
 }
 
 int finetune_command(const RunArgs& args) {
@@ -164,9 +221,10 @@ void add_run_options(CLI::App* command, RunArgs& args, const std::string& run_di
   command->add_option("overrides", args.src.overrides, kOverridesHelp);
 }
 
-int run(int argc, char** argv) {
+int run(int argc, char** argv, RunProcesses& processes) {
   CLI::App app{"spd_app: multi-agent skill discovery (SPD) and QMIX on MPE predator-prey and football", "spd_app"};
-  app.set_version_flag("--version", std::string("spd_app, built on gwot ") + gwot::version_string);
+  app.set_version_flag("--version", std::string("spd_app, built on gwot ") + gwot::version_string +
+                                        (built_with_mpi() ? ", with MPI" : ", without MPI"));
   app.require_subcommand(1, 1);
   app.footer("Run 'spd_app <command> --help' for a command's options. Documentation: docs/spd_app.md");
 
@@ -304,8 +362,11 @@ int run(int argc, char** argv) {
     return 2;
   }
 
+  if (processes.size() > 1 && !*pretrain)
+    throw AllRanksError("under mpirun with " + std::to_string(processes.size()) +
+                     " processes only `spd_app pretrain` (url.schedule=rounds) runs; start other commands without mpirun");
   if (*train) return train_command(train_args);
-  if (*pretrain) return pretrain_command(pretrain_args);
+  if (*pretrain) return pretrain_command(pretrain_args, processes.group());
   if (*finetune) return finetune_command(finetune_args);
   if (*evaluate) return evaluate_command(evaluate_args);
   if (*render) return render_command(render_args);
@@ -321,16 +382,28 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::unique_ptr<RunProcesses> processes;
+  // Under mpirun a failed process ends them all (none waits for it). Ranks other than 0 wait a
+  // moment first: when all fail alike (a bad configuration), rank 0's message is the one shown.
+  auto fail = [&](int status, const char* what) {
+    const int rank = processes ? processes->rank() : 0;
+    if (rank > 0) std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    std::cerr << "spd_app" << (rank > 0 ? " (rank " + std::to_string(rank) + ")" : std::string()) << ": error: " << what
+              << "\n";
+    if (processes) processes->abort_all(status);
+    return status;
+  };
   try {
-    return run(argc, argv);
-  } catch (const UsageError& e) {
-    std::cerr << "spd_app: error: " << e.what() << "\n";
+    processes = std::make_unique<RunProcesses>();
+    return run(argc, argv, *processes);
+  } catch (const AllRanksError& e) {
+    if (!processes || processes->rank() == 0) std::cerr << "spd_app: error: " << e.what() << "\n";
     return 2;
+  } catch (const UsageError& e) {
+    return fail(2, e.what());
   } catch (const std::exception& e) {
-    std::cerr << "spd_app: error: " << e.what() << "\n";
-    return 1;
+    return fail(1, e.what());
   } catch (...) {
-    std::cerr << "spd_app: error: unknown failure\n";
-    return 1;
+    return fail(1, "unknown failure");
   }
 }

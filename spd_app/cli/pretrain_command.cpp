@@ -43,8 +43,9 @@ std::string percent(double part, double total) { return format_double(std::round
 
 class PretrainTask final : public RunnerTask<url::Pretrainer> {
  public:
-  explicit PretrainTask(const AppConfig& config)
-      : RunnerTask(make_env(config, config.run.seed), config.qmix, config.url, config.run.seed),
+  PretrainTask(const AppConfig& config, ProcessGroup* processes)
+      : RunnerTask([&config](std::uint64_t seed) { return make_env(config, seed); }, config.qmix, config.url,
+                   config.run.seed, processes),
         config_(config),
         skills_(config.url.skills),
         window_(std::size_t(skills_)) {}
@@ -67,6 +68,9 @@ class PretrainTask final : public RunnerTask<url::Pretrainer> {
 
   void start(Logger& log) override {
     const envs::EnvSpec& s = runner_.spec();
+    if (config_.url.schedule == url::SkillSchedule::Rounds)
+      log.log("pretrain: rounds of all " + std::to_string(skills_) + " skills, " + std::to_string(config_.url.workers) +
+              " worker thread(s) in each of " + std::to_string(runner_.group().size()) + " process(es)");
     log.log(std::string("pretrain: ") + key_text(config_, "url.algorithm") + ", " + std::to_string(skills_) +
             " skills on " + config_.env.name + " (preset " + config_.env.preset + "), " + std::to_string(s.n_agents) +
             " agents, episode " + std::to_string(s.episode_limit) + " steps; t_start " +
@@ -84,15 +88,25 @@ class PretrainTask final : public RunnerTask<url::Pretrainer> {
     return false;
   }
   bool closes_with_test() const override { return false; }
+  // One episode (sequential) or one round of every skill (rounds); the progress shows the mean
+  // pseudo-return of the rewarded ones.
   std::optional<double> train_episode(Logger&) override {
-    const url::SkillEpisode e = runner_.train_episode();
-    SkillWindow& w = window_[std::size_t(e.skill)];
-    ++w.episodes;
-    w.env_return += e.env_return;
-    if (e.reward.rewarded) { ++w.rewarded; w.pseudo_return += e.reward.pseudo_return; w.d_sp += e.reward.d_sp; }
-    if (e.trained) { ++w.updates; w.loss += e.stats.loss; }
-    return e.reward.rewarded ? std::optional<double>(e.reward.pseudo_return) : std::nullopt;
+    double shown = 0.0;
+    int rewarded = 0;
+    for (const url::SkillEpisode& e : runner_.train_step()) {
+      SkillWindow& w = window_[std::size_t(e.skill)];
+      ++w.episodes;
+      w.env_return += e.env_return;
+      if (e.reward.rewarded) {
+        ++w.rewarded; w.pseudo_return += e.reward.pseudo_return; w.d_sp += e.reward.d_sp;
+        shown += e.reward.pseudo_return;
+        ++rewarded;
+      }
+      if (e.trained) { ++w.updates; w.loss += e.stats.loss; }
+    }
+    return rewarded > 0 ? std::optional<double>(shown / rewarded) : std::nullopt;
   }
+  void before_checkpoint() override { runner_.collect_skills(); }
   void append_row(MetricsRow& row, Logger& log) override {
     row.push_back({"epsilon", runner_.epsilon()});
     double pr = 0.0, ds = 0.0, lo = 0.0;
@@ -120,6 +134,10 @@ class PretrainTask final : public RunnerTask<url::Pretrainer> {
     row.push_back({"act_s", t.act_s});
     row.push_back({"reward_s", t.reward_s});
     row.push_back({"learn_s", t.learn_s});
+    if (config_.url.schedule == url::SkillSchedule::Rounds) {
+      row.push_back({"round_s", t.round_s});  // this process's wall time in rounds' parallel part
+      row.push_back({"comm_s", t.comm_s});    // and in exchanges with the other processes
+    }
     // A mean over nothing (no update yet: the TD loss before url.t_start) reads "-", not nan.
     auto shown = [](double v) { return std::isnan(v) ? std::string("-") : format_double(v); };
     log.log("t_env " + std::to_string(runner_.t_env()) + ": pseudo-return " + shown(ratio(pr, npr)) + ", d_sp " +
@@ -150,8 +168,9 @@ class PretrainTask final : public RunnerTask<url::Pretrainer> {
 
 }  // namespace
 
-int run_pretrain(const AppConfig& config, const std::filesystem::path& run_dir, bool resume) {
-  return run_training_loop(config, run_dir, resume, [&] { return std::make_unique<PretrainTask>(config); });
+int run_pretrain(const AppConfig& config, const std::filesystem::path& run_dir, bool resume, ProcessGroup* processes) {
+  return run_training_loop(
+      config, run_dir, resume, [&] { return std::make_unique<PretrainTask>(config, processes); }, processes);
 }
 
 }  // namespace spd::cli

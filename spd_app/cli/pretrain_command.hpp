@@ -6,9 +6,12 @@
 #include <filesystem>
 
 #include "cli/config.hpp"
+#include "common/process_group.hpp"
 
 namespace spd::cli {
 
-int run_pretrain(const AppConfig& config, const std::filesystem::path& run_dir, bool resume);
+// processes: the MPI ranks that run it together (url.schedule = rounds), null for this process.
+int run_pretrain(const AppConfig& config, const std::filesystem::path& run_dir, bool resume,
+                 ProcessGroup* processes = nullptr);
 
 }  // namespace spd::cli

@@ -19,6 +19,7 @@
 #include "cli/config.hpp"
 #include "cli/logger.hpp"
 #include "cli/metrics_writer.hpp"
+#include "common/process_group.hpp"
 
 namespace spd::cli {
 
@@ -70,6 +71,9 @@ class TrainingTask {
   virtual void save_models(const std::filesystem::path& /*run_dir*/) {}
   // The last log line of a finished run (the loop prefixes nothing).
   virtual std::string done_line(double elapsed_s, const std::filesystem::path& run_dir) const = 0;
+  // Collective work before each checkpoint, on every process (rank 0 gathering the state the
+  // others hold); nothing for a task of one process.
+  virtual void before_checkpoint() {}
 };
 
 // The usual task: one object that plays the episodes and learns (marl::QmixTrainer,
@@ -94,7 +98,10 @@ using TaskFactory = std::function<std::unique_ptr<TrainingTask>()>;
 // Runs the task to config.run.t_max in run_dir (created when resume is false: it must be absent
 // or empty; continued from its newest checkpoint when true). Returns 0 when done (also when a
 // resumed run had already reached t_max), 130 when interrupted (a checkpoint was saved first).
+// processes: the group that runs the task together (null: this process alone). Every process
+// runs the same loop; rank 0 alone owns run_dir (log, metrics, checkpoints, models) and hands the
+// checkpoint it resumes from to the others; an interrupt anywhere stops all at the same step.
 int run_training_loop(const AppConfig& config, const std::filesystem::path& run_dir, bool resume,
-                      const TaskFactory& make_task);
+                      const TaskFactory& make_task, ProcessGroup* processes = nullptr);
 
 }  // namespace spd::cli

@@ -33,7 +33,7 @@ void DiaynDiscriminatorReward::observe(int skill, std::span<const float> positio
 }
 
 RewardInfo DiaynDiscriminatorReward::segment_rewards(int skill, const SegmentView& segment, std::span<float> rewards,
-                                        std::mt19937_64& rng) {
+                                                     std::mt19937_64&) const {
   if (skill < 0 || skill >= config_.skills)
     throw std::out_of_range("DiaynDiscriminatorReward::segment_rewards: skill " + std::to_string(skill));
   if (segment.nodes != nodes_ || segment.steps < 1 || segment.positions == nullptr ||
@@ -42,7 +42,8 @@ RewardInfo DiaynDiscriminatorReward::segment_rewards(int skill, const SegmentVie
                                 " steps, " + std::to_string(segment.nodes) + " nodes and " +
                                 std::to_string(rewards.size()) + " reward slots (features have " +
                                 std::to_string(nodes_) + " nodes)");
-  const Discriminator& d = ensure_discriminator(rng);
+  if (!disc_) throw std::logic_error("DiaynDiscriminatorReward::segment_rewards before prepare(): no discriminator yet");
+  const Discriminator& d = *disc_;
   const int T = segment.steps;
   const Eigen::Map<const nn::Matrix> x(segment.positions, T, 2 * nodes_);
   const std::vector<int> labels(static_cast<std::size_t>(T), skill);

@@ -19,16 +19,18 @@ namespace spd::url {
 
 class DiaynDiscriminatorReward final : public UnsupervisedReward {
  public:
-  // The discriminator is initialised from the first generator it is handed (segment_rewards or
+  // The discriminator is initialised from the first generator it is handed (prepare or
   // end_of_episode), so its initial weights follow the run's seed.
   DiaynDiscriminatorReward(const UrlConfig& config, int nodes);
   // Initialised now from init_rng.
   DiaynDiscriminatorReward(const UrlConfig& config, int nodes, std::mt19937_64& init_rng);
 
   void observe(int skill, std::span<const float> positions) override;
-  // Always rewards (d_sp = mean log q(z | s_t) over the segment, nearest_skill = -1).
+  void prepare(std::mt19937_64& rng) override { ensure_discriminator(rng); }
+  // Always rewards (d_sp = mean log q(z | s_t) over the segment, nearest_skill = -1); throws
+  // std::logic_error before the discriminator exists (prepare).
   RewardInfo segment_rewards(int skill, const SegmentView& segment, std::span<float> rewards,
-                             std::mt19937_64& rng) override;
+                             std::mt19937_64& rng) const override;
   // One discriminator step, skipped while the cache holds fewer than disc_batch pairs.
   void end_of_episode(std::mt19937_64& rng) override;
   void save(std::ostream& out) const override;

@@ -60,7 +60,7 @@ void SpdReward::observe(int skill, std::span<const float> positions) {
 }
 
 RewardInfo SpdReward::segment_rewards(int skill, const SegmentView& segment, std::span<float> rewards,
-                                      std::mt19937_64& rng) {
+                                      std::mt19937_64& rng) const {
   if (skill < 0 || skill >= config_.skills)
     throw std::out_of_range("SpdReward::segment_rewards: skill " + std::to_string(skill));
   if (segment.nodes != nodes_ || segment.steps < 1 || rewards.size() != static_cast<std::size_t>(segment.steps))
@@ -74,36 +74,47 @@ RewardInfo SpdReward::segment_rewards(int skill, const SegmentView& segment, std
   for (int k = 0; k < config_.skills; ++k)
     if (k != skill && caches_.size(k) < B) return info;
 
-  segment_graphs(zeta_, segment, current_);
-  if (config_.graph_scale == GraphScale::MeanDistance) divide_by_mean_distance(current_, nodes_);
-  current_gw_.assign(current_.begin(), current_.end());
+  std::vector<float> current, target;
+  segment_graphs(zeta_, segment, current);
+  if (config_.graph_scale == GraphScale::MeanDistance) divide_by_mean_distance(current, nodes_);
+  // The solver runs in double: ~20% slower than float on AVX-512 and keeps the rewards free of
+  // float round-off in the stopping tests (the graphs themselves are cached as float).
+  const std::vector<double> current_gw(current.begin(), current.end());
   const auto n = static_cast<gwot::Index>(nodes_);
-  targets_gw_.resize(static_cast<std::size_t>(config_.skills - 1));
+  std::vector<std::vector<double>> targets_gw(static_cast<std::size_t>(config_.skills - 1));
   std::vector<gwot::GraphBatch<double>> others;
   std::vector<int> skill_of;
   for (int k = 0; k < config_.skills; ++k) {
     if (k == skill) continue;
-    target_.clear();
-    caches_.target_batch(k, B, config_.target_sampling, rng, target_);
-    auto& buf = targets_gw_[skill_of.size()];
-    buf.assign(target_.begin(), target_.end());
+    target.clear();
+    caches_.target_batch(k, B, config_.target_sampling, rng, target);
+    auto& buf = targets_gw[skill_of.size()];
+    buf.assign(target.begin(), target.end());
     others.push_back({buf.data(), B, n});
     skill_of.push_back(k);
   }
-  last_ = gwot::graph_set_discrepancy(gwot::GraphBatch<double>{current_gw_.data(), T, n}, others, options_);
+  const gwot::GraphSetResult<double> result =
+      gwot::graph_set_discrepancy(gwot::GraphBatch<double>{current_gw.data(), T, n}, others, options_);
 
   const double beta_r = config_.beta_r;
   double total = 0.0;
   for (int t = 0; t < T; ++t) {
-    rewards[static_cast<std::size_t>(t)] = static_cast<float>(beta_r * last_.per_graph[t]);
+    rewards[static_cast<std::size_t>(t)] = static_cast<float>(beta_r * result.per_graph[t]);
     total += double(rewards[static_cast<std::size_t>(t)]);
   }
   info.rewarded = true;
-  info.nearest_skill = skill_of[static_cast<std::size_t>(last_.nearest)];
+  info.nearest_skill = skill_of[static_cast<std::size_t>(result.nearest)];
   // The reference logs the optimally matched S_k* even when the rewards use rho(t) = t.
-  info.d_sp = config_.no_match ? last_.optimal_discrepancy : last_.discrepancy;
+  info.d_sp = config_.no_match ? result.optimal_discrepancy : result.discrepancy;
   info.pseudo_return = total;
+  const std::lock_guard<std::mutex> lock(last_mutex_);
+  last_ = result;
   return info;
+}
+
+gwot::GraphSetResult<double> SpdReward::last_result() const {
+  const std::lock_guard<std::mutex> lock(last_mutex_);
+  return last_;
 }
 
 void SpdReward::save(std::ostream& out) const {

@@ -8,6 +8,7 @@
 // reference's GW numerics and batch-wide stopping, graphs divided by their mean distance (see
 // docs/unsupervised-rewards.md).
 #include <iosfwd>
+#include <mutex>
 #include <random>
 #include <span>
 #include <vector>
@@ -32,14 +33,15 @@ class SpdReward final : public UnsupervisedReward {
   // has fewer than B graphs: the reference fails on both (ragged shapes, or an assignment that
   // cannot give every step its own match) and gives the segment no reward.
   RewardInfo segment_rewards(int skill, const SegmentView& segment, std::span<float> rewards,
-                             std::mt19937_64& rng) override;
+                             std::mt19937_64& rng) const override;
   void save(std::ostream& out) const override;
   void load(std::istream& in) override;
 
   const SkillCaches& caches() const { return caches_; }
   // The gwot result of the last rewarded segment (its k indexes the other skills in
-  // increasing skill order, z left out), for diagnostics and tests.
-  const gwot::GraphSetResult<double>& last_result() const { return last_; }
+  // increasing skill order, z left out), for diagnostics and tests; a copy, as concurrent calls
+  // of segment_rewards replace it.
+  gwot::GraphSetResult<double> last_result() const;
 
  private:
   UrlConfig config_;
@@ -47,12 +49,9 @@ class SpdReward final : public UnsupervisedReward {
   SynergyFunction zeta_;
   gwot::GraphSetOptions options_;
   SkillCaches caches_;
-  std::vector<float> graph_, current_, target_;
-  // The solver runs in double: ~20% slower than float on AVX-512 and keeps the rewards free of
-  // float round-off in the stopping tests (the graphs themselves are cached as float).
-  std::vector<double> current_gw_;
-  std::vector<std::vector<double>> targets_gw_;
-  gwot::GraphSetResult<double> last_;
+  std::vector<float> graph_;  // observe()'s scratch
+  mutable std::mutex last_mutex_;
+  mutable gwot::GraphSetResult<double> last_;
 };
 
 }  // namespace spd::url

@@ -29,10 +29,15 @@ class UnsupervisedReward {
   virtual ~UnsupervisedReward() = default;
   // Every recorded step of skill z (training and test episodes, as the reference).
   virtual void observe(int skill, std::span<const float> positions) = 0;
+  // What segment_rewards needs built before its first call, from rng (DIAYN: the discriminator's
+  // initial weights); a no-op afterwards.
+  virtual void prepare(std::mt19937_64& rng) { (void)rng; }
   // Pseudo-rewards (beta_r already applied) for a finished segment of skill z into rewards
-  // (segment.steps entries).
+  // (segment.steps entries), after prepare(). Reads only other skills' data, never z's own, and
+  // writes nothing shared: concurrent calls (each with its own rng) are safe while no other
+  // member runs (the rounds schedule).
   virtual RewardInfo segment_rewards(int skill, const SegmentView& segment, std::span<float> rewards,
-                                     std::mt19937_64& rng) = 0;
+                                     std::mt19937_64& rng) const = 0;
   // Once per training episode after t_start (DIAYN: one discriminator update).
   virtual void end_of_episode(std::mt19937_64& rng) { (void)rng; }
   virtual void save(std::ostream& out) const = 0;

@@ -24,6 +24,8 @@ std::string UrlConfig::first_problem() const {
     return "url.algorithm is not one of spd, diayn, wurl";
   if (skill_order != SkillOrder::RoundRobin && skill_order != SkillOrder::Random)
     return "url.skill_order is not one of round_robin, random";
+  if (schedule != SkillSchedule::Sequential && schedule != SkillSchedule::Rounds)
+    return "url.schedule is not one of sequential, rounds";
   if (target_sampling != TargetSampling::Recent && target_sampling != TargetSampling::Uniform)
     return "url.target_sampling is not one of recent, uniform";
   if (gw_value != GwValue::Squared && gw_value != GwValue::Root) return "url.gw_value is not one of squared, root";
@@ -38,6 +40,14 @@ std::string UrlConfig::first_problem() const {
   if (diayn_reward != DiaynReward::Floored && diayn_reward != DiaynReward::Paper)
     return "url.diayn_reward is not one of floored, paper";
   if (skills < 2) return "url.skills must be >= 2 (each skill is compared with the others), got " + std::to_string(skills);
+  if (workers < 1) return "url.workers must be >= 1, got " + std::to_string(workers);
+  if (schedule == SkillSchedule::Rounds && skill_order != SkillOrder::RoundRobin)
+    return "url.skill_order = random applies to url.schedule = sequential only (a round plays every skill once)";
+  if (schedule == SkillSchedule::Sequential && workers != 1)
+    return "url.workers = " + std::to_string(workers) + " needs url.schedule = rounds (sequential plays one skill at a time)";
+  if (workers > skills)
+    return "url.workers (" + std::to_string(workers) + ") must be <= url.skills (" + std::to_string(skills) +
+           "): a round has one episode per skill";
   if (t_start < 0) return "url.t_start must be >= 0, got " + std::to_string(t_start);
   if (!positive(beta_r)) return "url.beta_r must be finite and > 0, got " + num(beta_r);
   if (cache_size < 1) return "url.cache_size must be >= 1, got " + std::to_string(cache_size);

@@ -9,6 +9,10 @@ namespace spd::url {
 
 enum class Algorithm { Spd, Diayn, Wurl };
 enum class SkillOrder { RoundRobin, Random };        // which skill plays the next episode
+// Sequential: one skill's episode at a time (the reference). Rounds: every skill plays one episode
+// against the caches as the previous round left them, in parallel (docs/spd_app.md, "Skills in
+// parallel"); identical results for any number of workers and processes.
+enum class SkillSchedule { Sequential, Rounds };
 enum class TargetSampling { Recent, Uniform };       // the target batch of another skill
 enum class GwValue { Squared, Root };                 // d_gw as the reference (squared) or its root
 enum class DiaynReward { Floored, Paper };            // max(log q, 10 log(1/Z)) or log q - log p(z)
@@ -24,6 +28,8 @@ struct UrlConfig : Validated<UrlConfig> {
   Algorithm algorithm = Algorithm::Spd;
   int skills = 10;                    // Z: separate joint policies
   SkillOrder skill_order = SkillOrder::RoundRobin;
+  SkillSchedule schedule = SkillSchedule::Sequential;
+  int workers = 1;                    // rounds: threads playing a round's skills (each with run.threads / workers)
   long long t_start = 5000;           // global env steps that only fill the caches
   double beta_r = 1.0;                // pseudo-reward scale (football: 10)
   int cache_size = 10000;             // graphs (features) kept per skill

@@ -17,7 +17,7 @@ WurlReward::WurlReward(const UrlConfig& config, int nodes)
 void WurlReward::observe(int skill, std::span<const float> positions) { caches_.push(skill, positions); }
 
 RewardInfo WurlReward::segment_rewards(int skill, const SegmentView& segment, std::span<float> rewards,
-                                       std::mt19937_64& rng) {
+                                       std::mt19937_64& rng) const {
   if (skill < 0 || skill >= config_.skills)
     throw std::out_of_range("WurlReward::segment_rewards: skill " + std::to_string(skill));
   if (segment.nodes != nodes_ || segment.steps < 1 || segment.positions == nullptr ||
@@ -32,17 +32,18 @@ RewardInfo WurlReward::segment_rewards(int skill, const SegmentView& segment, st
     if (k != skill && caches_.size(k) < B) return info;
 
   const std::span<const float> source(segment.positions, static_cast<std::size_t>(T) * static_cast<std::size_t>(dim));
-  costs_.assign(static_cast<std::size_t>(config_.skills), {});
+  std::vector<float> target;
+  std::vector<std::vector<double>> costs(static_cast<std::size_t>(config_.skills));
   int best = -1;
   double best_sum = std::numeric_limits<double>::infinity();
   for (int k = 0; k < config_.skills; ++k) {
     if (k == skill) continue;
-    target_.clear();
-    caches_.target_batch(k, B, config_.target_sampling, rng, target_);
+    target.clear();
+    caches_.target_batch(k, B, config_.target_sampling, rng, target);
     const auto dirs = random_unit_directions(rng, config_.wurl_projections, dim);
-    auto& c = costs_[static_cast<std::size_t>(k)];
+    auto& c = costs[static_cast<std::size_t>(k)];
     c.assign(static_cast<std::size_t>(T), 0.0);
-    sliced_transport_costs(source, T, target_, B, dim, dirs, c,
+    sliced_transport_costs(source, T, target, B, dim, dirs, c,
                            config_.wurl_rewards == WurlRewards::Reference ? SlicedCostOrder::Gather
                                                                           : SlicedCostOrder::Aligned);
     double s = 0.0;
@@ -55,7 +56,7 @@ RewardInfo WurlReward::segment_rewards(int skill, const SegmentView& segment, st
   // The reference always applies norm_scale = B / T here (whatever norm_reward says).
   const double scale = config_.beta_r * double(B) / double(T);
   double total = 0.0;
-  const auto& c = costs_[static_cast<std::size_t>(best)];
+  const auto& c = costs[static_cast<std::size_t>(best)];
   for (int t = 0; t < T; ++t) {
     rewards[static_cast<std::size_t>(t)] = static_cast<float>(scale * c[static_cast<std::size_t>(t)]);
     total += double(rewards[static_cast<std::size_t>(t)]);

@@ -22,7 +22,7 @@ class WurlReward final : public UnsupervisedReward {
   // Declines when any other skill has fewer than B features (the reference's ragged batch).
   // T > B is fine for this estimator. d_sp = sum_t cost[k*, t] (before beta_r and B/T).
   RewardInfo segment_rewards(int skill, const SegmentView& segment, std::span<float> rewards,
-                             std::mt19937_64& rng) override;
+                             std::mt19937_64& rng) const override;
   void save(std::ostream& out) const override;
   void load(std::istream& in) override;
 
@@ -32,8 +32,6 @@ class WurlReward final : public UnsupervisedReward {
   UrlConfig config_;
   int nodes_;
   SkillCaches caches_;
-  std::vector<float> target_;
-  std::vector<std::vector<double>> costs_;
 };
 
 }  // namespace spd::url

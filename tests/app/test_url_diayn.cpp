@@ -236,6 +236,7 @@ TEST_CASE("url: DIAYN is deterministic for a fixed seed and survives a checkpoin
       for (auto& v : seg) v = float(U(rng) + z);
       r.observe(z, std::span<const float>(seg.data(), 4));
       r.observe(z, std::span<const float>(seg.data() + 4, 4));
+      r.prepare(rng);
       r.segment_rewards(z, SegmentView{2, n, seg.data()}, rewards, rng);
       out.insert(out.end(), rewards.begin(), rewards.end());
       r.end_of_episode(rng);
