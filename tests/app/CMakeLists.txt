@@ -4,6 +4,10 @@ add_executable(spd_app_tests main.cpp ${SPD_TEST_SOURCES})
 target_link_libraries(spd_app_tests PRIVATE spd_cli doctest::doctest gwot_build_flags)
 target_compile_definitions(spd_app_tests PRIVATE
   SPD_APP_EXE="${CMAKE_BINARY_DIR}/spd_app/spd_app" SPD_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# mpirun for the MPI cases of test_cli_rounds.cpp, when spd_app is built with MPI.
+if(SPD_APP_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(spd_app_tests PRIVATE SPD_MPIRUN_EXE="${MPIEXEC_EXECUTABLE}")
+endif()
 add_dependencies(spd_app_tests spd_app)
 add_test(NAME spd_app_tests COMMAND spd_app_tests)
 set_tests_properties(spd_app_tests PROPERTIES TIMEOUT 900)

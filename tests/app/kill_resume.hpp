@@ -15,24 +15,34 @@
 #include <thread>
 #include <vector>
 
+#include "temp_dir.hpp"
+
 namespace spd::test {
 
-inline pid_t spawn_app(std::vector<std::string> args, const std::filesystem::path& log) {
+// Runs exe with args as a child in a process group of its own (so a kill reaches everything it
+// started, e.g. mpirun's ranks), stderr into log.
+inline pid_t spawn_program(const std::string& exe, std::vector<std::string> args, const std::filesystem::path& log) {
   std::fflush(nullptr);  // or the child would write the parent's buffered output a second time
   const pid_t pid = ::fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
+    ::setpgid(0, 0);
     std::vector<char*> argv;
-    static std::string exe = SPD_APP_EXE;
-    argv.push_back(exe.data());
+    std::string program = exe;
+    argv.push_back(program.data());
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     if (!std::freopen(log.c_str(), "w", stderr)) std::_Exit(126);
     if (!std::freopen("/dev/null", "w", stdout)) std::_Exit(126);
-    ::execv(exe.c_str(), argv.data());
+    ::execv(program.c_str(), argv.data());
     std::_Exit(127);
   }
+  ::setpgid(pid, pid);  // also here, so a kill right after the fork finds the group
   return pid;
+}
+
+inline pid_t spawn_app(std::vector<std::string> args, const std::filesystem::path& log) {
+  return spawn_program(SPD_APP_EXE, std::move(args), log);
 }
 
 inline int wait_exit(pid_t pid) {
@@ -45,16 +55,21 @@ inline int run_app(std::vector<std::string> args, const std::filesystem::path& l
   return wait_exit(spawn_app(std::move(args), log));
 }
 
+// Kills the child's whole process group with SIGKILL as soon as run_dir's first checkpoint
+// exists; returns the child's exit status (128 + SIGKILL when it was killed mid-run).
+inline int kill_at_first_checkpoint(pid_t pid, const std::filesystem::path& run_dir) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!std::filesystem::exists(run_dir / "checkpoints" / "latest") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ::kill(-pid, SIGKILL);
+  return wait_exit(pid);
+}
+
 // Starts a run and kills it with SIGKILL as soon as its first checkpoint exists; returns the
 // child's exit status (128 + SIGKILL when it was killed mid-run).
 inline int kill_after_first_checkpoint(std::vector<std::string> args, const std::filesystem::path& run_dir,
                                        const std::filesystem::path& log) {
-  const pid_t pid = spawn_app(std::move(args), log);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (!std::filesystem::exists(run_dir / "checkpoints" / "latest") && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  ::kill(pid, SIGKILL);
-  return wait_exit(pid);
+  return kill_at_first_checkpoint(spawn_app(std::move(args), log), run_dir);
 }
 
 // The CSV without the wall-clock columns (every column named *_s: steps_per_s, elapsed_s and
@@ -78,6 +93,19 @@ inline std::string without_timing(const std::string& csv) {
     out += "\n";
   }
   return out;
+}
+
+// Checks that run b wrote what run a wrote: metrics.csv (timing columns aside) and each of the
+// named files of models/. slurp is temp_dir.hpp's.
+inline void check_same_outputs(const std::filesystem::path& a, const std::filesystem::path& b,
+                               const std::vector<std::string>& models) {
+  CAPTURE(b.string());
+  CHECK(without_timing(slurp(b / "metrics.csv")) == without_timing(slurp(a / "metrics.csv")));
+  for (const std::string& m : models) {
+    CAPTURE(m);
+    REQUIRE(std::filesystem::exists(a / "models" / m));
+    CHECK(slurp(b / "models" / m) == slurp(a / "models" / m));
+  }
 }
 
 }  // namespace spd::test

@@ -37,12 +37,7 @@ void check_kill_and_resume(const std::string& name, const std::vector<std::strin
   CHECK(kill_after_first_checkpoint(command(head, b, tail), b, root / (name + "_b.log")) == 128 + SIGKILL);
   REQUIRE(run_app({head[0], "--resume", "--run-dir", b.string()}, root / (name + "_b2.log")) == 0);
   CHECK(slurp(b / "log.txt").find("resumed from checkpoint") != std::string::npos);
-  CHECK(without_timing(slurp(b / "metrics.csv")) == without_timing(slurp(a / "metrics.csv")));
-  for (const std::string& m : models) {
-    CAPTURE(m);
-    REQUIRE(fs::exists(a / "models" / m));
-    CHECK(slurp(b / "models" / m) == slurp(a / "models" / m));
-  }
+  check_same_outputs(a, b, models);
 }
 
 }  // namespace
