@@ -266,48 +266,66 @@ void run_batch_wide(const Problems<S>& P, const BatchedGWOptions& o, int threads
   }
   int it = 0;
   bool outer_done = false;
+  // Each step's threads flush subnormals (FlushSubnormals): the problems that have converged keep
+  // iterating until the last one has, and their plans decay through the subnormal range.
   for (; it < o.outer_iter && !outer_done; ++it) {
-#pragma omp parallel for num_threads(threads) schedule(static)
-    for (Index blk = 0; blk < nblocks; ++blk) {
-      auto& B = blocks[std::size_t(blk)];
-      node_cost(B);
-      kernel(B, o, all_lanes<S>(), false);
-      for (auto& x : B.a) x = splat<Lane>(S(1) / S(n));
-      sum_a(B);
+#pragma omp parallel num_threads(threads)
+    {
+      const FlushSubnormals ftz;
+#pragma omp for schedule(static)
+      for (Index blk = 0; blk < nblocks; ++blk) {
+        auto& B = blocks[std::size_t(blk)];
+        node_cost(B);
+        kernel(B, o, all_lanes<S>(), false);
+        for (auto& x : B.a) x = splat<Lane>(S(1) / S(n));
+        sum_a(B);
+      }
     }
     flops += double(nblocks) * (fm.cost + fm.kern);
     for (int s = 0; s < o.inner_iter; ++s) {
       double worst = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : worst)
-      for (Index blk = 0; blk < nblocks; ++blk) {
-        auto& B = blocks[std::size_t(blk)];
-        sweep<Reference>(B, B.valid);
-        worst = std::max(worst, worst_of(B));
+#pragma omp parallel num_threads(threads) reduction(max : worst)
+      {
+        const FlushSubnormals ftz;
+#pragma omp for schedule(static)
+        for (Index blk = 0; blk < nblocks; ++blk) {
+          auto& B = blocks[std::size_t(blk)];
+          sweep<Reference>(B, B.valid);
+          worst = std::max(worst, worst_of(B));
+        }
       }
       flops += double(nblocks) * fm.sweep;
       if (!(worst > o.inner_tol)) break;
     }
     double worst = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : worst)
-    for (Index blk = 0; blk < nblocks; ++blk) {
-      auto& B = blocks[std::size_t(blk)];
-      update_plan(B, B.valid);
-      worst = std::max(worst, worst_of(B));
+#pragma omp parallel num_threads(threads) reduction(max : worst)
+    {
+      const FlushSubnormals ftz;
+#pragma omp for schedule(static)
+      for (Index blk = 0; blk < nblocks; ++blk) {
+        auto& B = blocks[std::size_t(blk)];
+        update_plan(B, B.valid);
+        worst = std::max(worst, worst_of(B));
+      }
     }
     flops += double(nblocks) * fm.plan;
     outer_done = !(worst > o.outer_tol);
   }
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : converged)
-  for (Index blk = 0; blk < nblocks; ++blk) {
-    auto& B = blocks[std::size_t(blk)];
-    const auto v = block_values(B, o.exact_value);
-    for (int l = 0; l < W; ++l) {
-      if (!((B.valid >> l) & 1u)) continue;
-      const Index i = blk * W + l;
-      res.values[i] = v[l];
-      res.outer_iterations[i] = it;
-      if (((B.bad >> l) & 1u) || !std::isfinite(double(v[l]))) fallback[std::size_t(i)] = 1;
-      else if (outer_done) ++converged;
+#pragma omp parallel num_threads(threads) reduction(+ : converged)
+  {
+    const FlushSubnormals ftz;
+#pragma omp for schedule(static)
+    for (Index blk = 0; blk < nblocks; ++blk) {
+      auto& B = blocks[std::size_t(blk)];
+      const auto v = block_values(B, o.exact_value);
+      for (int l = 0; l < W; ++l) {
+        if (!((B.valid >> l) & 1u)) continue;
+        const Index i = blk * W + l;
+        res.values[i] = v[l];
+        res.outer_iterations[i] = it;
+        if (((B.bad >> l) & 1u) || !std::isfinite(double(v[l]))) fallback[std::size_t(i)] = 1;
+        else if (outer_done) ++converged;
+      }
     }
   }
   flops += double(nblocks) * fm.value;

@@ -5,9 +5,12 @@
 #   rounds, 1 worker    url.schedule=rounds, run.threads=1
 #   rounds, 2 threads   url.schedule=rounds, url.workers=2, run.threads=2
 #   rounds, 2 ranks     mpirun -n 2, url.schedule=rounds, run.threads=1 each
-# at pymarl sizes (GRU 64, batch 32) and at the paper's (GRU 256, batch 128). Each run's rate and
-# time split are taken over its rows from MEASURE_FROM steps on (learning has started by then),
-# by rounds_throughput_summary.py, into OUT_DIR/summary.csv.
+# at pymarl sizes (GRU 64, batch 32) and at the paper's (GRU 256, batch 128; sequential left out
+# there: its work per episode is that of rounds with one worker, and it takes 10 minutes). A
+# skill learns once its buffer holds a batch of rewarded episodes: MPE episodes are 50 steps, so
+# with t_start 5000 that is from about 21k steps (batch 32) or 69k (batch 128) on. Each run's
+# rate and time split are taken over its rows from 25k (pymarl) or 72.5k steps (paper) on, by
+# rounds_throughput_summary.py, into OUT_DIR/summary.csv (about 35 minutes in all).
 #   scripts/experiments/rounds_throughput.sh [BUILD_DIR [OUT_DIR]]
 . "$(dirname "$0")/lib.sh"
 build="${1:-build/release}"
@@ -16,8 +19,8 @@ experiment_app rounds_throughput.sh "$build"
 mkdir -p "$out"
 common="--env mpe_tag --algo spd --skills 10 run.seed=3 run.log_interval=2500 run.test_interval=1000000
 run.checkpoint_interval=1000000 run.test_nepisode=1"
-pymarl="qmix.rnn_hidden_dim=64 qmix.batch_size=32 run.t_max=25000"
-paper="qmix.rnn_hidden_dim=256 qmix.batch_size=128 run.t_max=42500"
+pymarl="qmix.rnn_hidden_dim=64 qmix.batch_size=32 run.t_max=40000"
+paper="qmix.rnn_hidden_dim=256 qmix.batch_size=128 run.t_max=85000"
 
 one() {  # one NAME LAUNCHER OVERRIDES...
   name="$1"
@@ -35,7 +38,7 @@ for size in pymarl paper; do
   eval "sizes=\$$size"
   # shellcheck disable=SC2086
   {
-    one "$size-sequential" "" $sizes run.threads=1
+    [ "$size" = paper ] || one "$size-sequential" "" $sizes run.threads=1
     one "$size-rounds-1" "" $sizes run.threads=1 url.schedule=rounds
     one "$size-threads-2" "" $sizes run.threads=2 url.schedule=rounds url.workers=2
     one "$size-ranks-2" "$mpi" $sizes run.threads=1 url.schedule=rounds

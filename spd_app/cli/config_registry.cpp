@@ -424,6 +424,11 @@ std::vector<ConfigKey> build_registry() {
                         "environment steps of the selection phase (reference: 100k MPE, 1M football)"));
   k.push_back(field_key("finetune.reward_alpha", finetune, &FinetuneConfig::reward_alpha,
                         "selection score: alpha * score + (1 - alpha) * mean greedy test return"));
+  k.push_back(choice_key("finetune.schedule", finetune, &FinetuneConfig::schedule, {"sequential", "rounds"},
+                         {url::SkillSchedule::Sequential, url::SkillSchedule::Rounds},
+                         "selection phase: candidates in turn (reference), or rounds of all in parallel"));
+  k.push_back(field_key("finetune.workers", finetune, &FinetuneConfig::workers,
+                        "rounds: threads that play the candidates of a round (each gets run.threads / workers)"));
   k.push_back(field_key("finetune.select_epsilon_start", finetune, &FinetuneConfig::select_epsilon_start,
                         "exploration epsilon at the start of the selection phase"));
   k.push_back(field_key("finetune.select_epsilon_finish", finetune, &FinetuneConfig::select_epsilon_finish,

@@ -92,8 +92,8 @@ void load_pretrained(url::Finetuner& ft, const AppConfig& config, Logger& log) {
 class FinetuneTask final : public RunnerTask<url::Finetuner> {
  public:
   FinetuneTask(const AppConfig& config, const std::vector<int>& labels)
-      : RunnerTask(make_env(config, config.run.seed), make_env(config, config.run.seed + 7919), config.qmix,
-                   config.finetune, labels, config.run.seed),
+      : RunnerTask([&config](std::uint64_t seed) { return make_env(config, seed); }, config.qmix, config.finetune,
+                   labels, config.run.seed),
         config_(config),
         candidates_(runner_.candidates()),
         wins_(runner_.spec().reports_wins),
@@ -144,8 +144,18 @@ class FinetuneTask final : public RunnerTask<url::Finetuner> {
     run_tests(log);
     return true;
   }
+  // One episode, or a round of every candidate (finetune.schedule = rounds while selecting); the
+  // progress shows the mean return.
   std::optional<double> train_episode(Logger& log) override {
-    const url::FinetuneEpisode e = runner_.train_episode();
+    double shown = 0.0;
+    const std::vector<url::FinetuneEpisode> played = runner_.train_step();
+    for (const url::FinetuneEpisode& e : played) {
+      count_episode(e, log);
+      shown += e.env_return;
+    }
+    return shown / double(played.size());
+  }
+  void count_episode(const url::FinetuneEpisode& e, Logger& log) {
     if (e.chose_now) {
       std::string scores;
       for (int k = 0; k < candidates_; ++k)
@@ -157,7 +167,6 @@ class FinetuneTask final : public RunnerTask<url::Finetuner> {
     window_.return_sum += e.env_return;
     window_.wins += e.won ? 1 : 0;
     if (e.trained) { ++window_.updates; window_.loss_sum += e.stats.loss; }
-    return e.env_return;
   }
   void append_row(MetricsRow& row, Logger&) override {
     row.insert(row.end(), {{"epsilon", runner_.epsilon()},

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "common/validity.hpp"
+#include "url/url_config.hpp"
 
 namespace spd::url {
 
@@ -15,6 +16,10 @@ struct FinetuneConfig : Validated<FinetuneConfig> {
   // returns; then the best one continues alone. Reference: 100k (MPE), 1M (football).
   long long judge_t = 100000;
   double reward_alpha = 0.8;         // score <- alpha * score + (1 - alpha) * mean test return
+  // The selection phase in turn (reference) or in rounds of every candidate on `workers` threads
+  // (docs/spd_app.md, "Skills in parallel"); the winner then trains alone either way.
+  SkillSchedule schedule = SkillSchedule::Sequential;
+  int workers = 1;
   // Exploration during selection (the reference's "delayed" schedule, phase 1). After the choice
   // (or from the start with one skill) exploration follows qmix.epsilon_*, restarted at 0.
   double select_epsilon_start = 0.2, select_epsilon_finish = 0.05;

@@ -12,31 +12,54 @@ namespace spd::url {
 Finetuner::Finetuner(std::unique_ptr<envs::MultiAgentEnv> env, std::unique_ptr<envs::MultiAgentEnv> test_env,
                      const marl::QmixConfig& qmix, const FinetuneConfig& config, std::vector<int> labels,
                      std::uint64_t seed)
-    : env_(std::move(env)),
-      test_env_(std::move(test_env)),
-      spec_(envs::spec_of(env_, "Finetuner")),
+    : Finetuner(std::move(env), std::move(test_env), qmix, config, std::move(labels), seed, false) {}
+
+Finetuner::Finetuner(const EnvMaker& make_env, const marl::QmixConfig& qmix, const FinetuneConfig& config,
+                     std::vector<int> labels, std::uint64_t seed)
+    : Finetuner(make_env(seed), make_env(seed + 7919), qmix, config, std::move(labels), seed, true) {
+  if (!rounds()) return;
+  const marl::AgentInputLayout layout = marl::agent_input_layout(spec_, qmix);
+  for (int k = 0; k < candidates(); ++k) {
+    const std::uint64_t train = stream_seed(seed, k), test = stream_seed(seed ^ 0x9FB21C651E98DF25ull, k);
+    for (auto [streams, s] : {std::pair{&train_streams_, train}, std::pair{&test_streams_, test}}) {
+      std::unique_ptr<envs::MultiAgentEnv> e = make_env(s);
+      if (!envs::same_shape(envs::spec_of(e, "Finetuner"), spec_))
+        throw std::invalid_argument("Finetuner: candidate " + std::to_string(k) + "'s environment differs in shape");
+      streams->emplace_back(std::move(e), spec_, layout, qmix.rnn_hidden_dim, s ^ 0x2545F4914F6CDD1Dull);
+    }
+  }
+  single_threaded_products();
+}
+
+Finetuner::Finetuner(std::unique_ptr<envs::MultiAgentEnv> env, std::unique_ptr<envs::MultiAgentEnv> test_env,
+                     const marl::QmixConfig& qmix, const FinetuneConfig& config, std::vector<int> labels,
+                     std::uint64_t seed, bool rounds_streams)
+    : spec_(envs::spec_of(env, "Finetuner")),
       qmix_(qmix),
       cfg_(config),
       labels_(std::move(labels)),
-      controller_(spec_, marl::agent_input_layout(spec_, qmix), qmix.rnn_hidden_dim),
       select_schedule_{config.select_epsilon_start, config.select_epsilon_finish, config.select_epsilon_anneal_time},
-      main_schedule_{qmix.epsilon_start, qmix.epsilon_finish, qmix.epsilon_anneal_time},
-      rng_(seed ^ 0x2545F4914F6CDD1Dull),
-      test_rng_(seed ^ 0x9FB21C651E98DF25ull),
-      episode_buf_(spec_) {
-  if (!test_env_) throw std::invalid_argument("Finetuner: no test environment");
-  const envs::EnvSpec& t = test_env_->spec();
+      main_schedule_{qmix.epsilon_start, qmix.epsilon_finish, qmix.epsilon_anneal_time} {
+  if (!test_env) throw std::invalid_argument("Finetuner: no test environment");
+  const envs::EnvSpec& t = test_env->spec();
   if (!envs::same_shape(t, spec_))
     throw std::invalid_argument("Finetuner: the test environment's shape differs from the training one");
   if (labels_.empty()) throw std::invalid_argument("Finetuner: no candidate team");
   qmix.validate();
   config.validate();
+  if (rounds() && !rounds_streams)
+    throw std::invalid_argument("Finetuner: finetune.schedule = rounds needs environments per candidate (the EnvMaker constructor)");
+  const marl::AgentInputLayout layout = marl::agent_input_layout(spec_, qmix);
+  main_ = std::make_unique<SkillStream>(std::move(env), spec_, layout, qmix.rnn_hidden_dim, seed ^ 0x2545F4914F6CDD1Dull);
+  test_ = std::make_unique<SkillStream>(std::move(test_env), spec_, layout, qmix.rnn_hidden_dim, seed ^ 0x9FB21C651E98DF25ull);
   for (std::size_t k = 0; k < labels_.size(); ++k) {
     teams_.emplace_back(spec_, qmix, seed * 1000003ull + k);
   }
   scores_.assign(labels_.size(), 0.0);
   if (labels_.size() == 1) chosen_ = 0;  // nothing to select: train the one team from the start
 }
+
+Finetuner::~Finetuner() = default;
 
 marl::QmixLearner& Finetuner::learner(int candidate) {
   marl::Team& t = teams_.at(std::size_t(candidate));
@@ -75,55 +98,99 @@ void Finetuner::choose() {
   main_start_t_ = cfg_.judge_t;  // the reference measures phase 2 from judge_t, not from now
 }
 
-FinetuneEpisode Finetuner::train_episode() {
+FinetuneEpisode Finetuner::play_and_learn(int k, double epsilon, long long episode_number, SkillStream& s) {
   FinetuneEpisode out;
-  int next = chosen_ >= 0 ? chosen_ : (current_ + 1) % candidates();
-  if (selecting() && t_env_ >= cfg_.judge_t && next == 0) {
-    choose();
-    next = chosen_;
-    out.chose_now = true;
-  }
-  current_ = next;
-  marl::Team& team = teams_[std::size_t(current_)];
+  marl::Team& team = teams_[std::size_t(k)];
   marl::RolloutOptions opt;
-  opt.epsilon = epsilon();
+  opt.epsilon = epsilon;
   opt.bootstrap_time_limit = qmix_.bootstrap_time_limit;
-  out.candidate = current_;
-  out.steps = marl::run_episode(*env_, team.learner->agent(), controller_, opt, rng_, episode_buf_);
-  out.env_return = episode_buf_.episode_return;
-  out.won = episode_buf_.won;
-  t_env_ += out.steps;
-  ++episode_;
-  team.buffer->insert(episode_buf_);
+  out.candidate = k;
+  out.steps = marl::run_episode(*s.env, team.learner->agent(), s.controller, opt, s.rng, s.episode);
+  out.env_return = s.episode.episode_return;
+  out.won = s.episode.won;
+  team.buffer->insert(s.episode);
   if (team.buffer->can_sample(qmix_.batch_size)) {
-    team.buffer->sample(qmix_.batch_size, rng_, batch_);
-    out.stats = team.learner->train(batch_, episode_);
+    team.buffer->sample(qmix_.batch_size, s.rng, s.batch);
+    out.stats = team.learner->train(s.batch, episode_number);
     out.trained = true;
   }
   return out;
 }
 
-std::vector<CandidateTest> Finetuner::test(int episodes) {
-  std::vector<CandidateTest> out;
-  marl::Episode ep(test_env_->spec());
-  marl::Controller ctl(spec_, marl::agent_input_layout(spec_, qmix_), qmix_.rnn_hidden_dim);
-  marl::RolloutOptions opt;  // greedy
-  for (int k = 0; k < candidates(); ++k) {
-    if (!teams_[std::size_t(k)].learner) continue;
-    const marl::TestInfo played =
-        marl::play_test_episodes(*test_env_, teams_[std::size_t(k)].learner->agent(), ctl, opt, test_rng_, ep, episodes);
-    CandidateTest r;
-    r.candidate = k;
-    r.episodes = episodes;
-    if (episodes > 0) {
-      r.return_mean = played.return_mean;
-      r.return_std = played.return_std;
-      r.win_rate = double(played.wins) / episodes;
-      if (selecting())
-        scores_[std::size_t(k)] = cfg_.reward_alpha * scores_[std::size_t(k)] + (1.0 - cfg_.reward_alpha) * r.return_mean;
-    }
-    out.push_back(r);
+FinetuneEpisode Finetuner::train_episode() {
+  if (rounds() && selecting()) throw std::logic_error("Finetuner::train_episode: a rounds selection plays train_step");
+  bool chose_now = false;
+  int next = chosen_ >= 0 ? chosen_ : (current_ + 1) % candidates();
+  if (selecting() && t_env_ >= cfg_.judge_t && next == 0) {
+    choose();
+    next = chosen_;
+    chose_now = true;
   }
+  current_ = next;
+  const double eps = epsilon();
+  ++episode_;
+  FinetuneEpisode out = play_and_learn(current_, eps, episode_, rounds() ? train_streams_[std::size_t(current_)] : *main_);
+  out.chose_now = chose_now;
+  t_env_ += out.steps;
+  return out;
+}
+
+std::vector<FinetuneEpisode> Finetuner::train_step() {
+  if (!rounds()) return {train_episode()};
+  bool chose_now = false;
+  if (selecting() && t_env_ >= cfg_.judge_t) {  // the first round to start past judge_t
+    choose();
+    chose_now = true;
+  }
+  if (!selecting()) {
+    FinetuneEpisode e = train_episode();
+    e.chose_now = e.chose_now || chose_now;
+    return {e};
+  }
+  const int K = candidates();
+  const double eps = epsilon();
+  std::vector<FinetuneEpisode> out(static_cast<std::size_t>(K));
+  for_each_parallel(K, cfg_.workers, [&](int k) {
+    out[std::size_t(k)] = play_and_learn(k, eps, episode_ + k + 1, train_streams_[std::size_t(k)]);
+  });
+  for (const FinetuneEpisode& e : out) t_env_ += e.steps;
+  episode_ += K;
+  current_ = K - 1;
+  return out;
+}
+
+CandidateTest Finetuner::test_candidate(int k, int episodes, SkillStream& s) const {
+  marl::RolloutOptions opt;  // greedy
+  const marl::TestInfo played =
+      marl::play_test_episodes(*s.env, teams_[std::size_t(k)].learner->agent(), s.controller, opt, s.rng, s.episode, episodes);
+  CandidateTest r;
+  r.candidate = k;
+  r.episodes = episodes;
+  if (episodes > 0) {
+    r.return_mean = played.return_mean;
+    r.return_std = played.return_std;
+    r.win_rate = double(played.wins) / episodes;
+  }
+  return r;
+}
+
+std::vector<CandidateTest> Finetuner::test(int episodes) {
+  std::vector<int> playing;
+  for (int k = 0; k < candidates(); ++k)
+    if (teams_[std::size_t(k)].learner) playing.push_back(k);
+  std::vector<CandidateTest> out(playing.size());
+  if (rounds()) {
+    for_each_parallel(static_cast<int>(playing.size()), cfg_.workers, [&](int i) {
+      const int k = playing[std::size_t(i)];
+      out[std::size_t(i)] = test_candidate(k, episodes, test_streams_[std::size_t(k)]);
+    });
+  } else {
+    for (std::size_t i = 0; i < playing.size(); ++i) out[i] = test_candidate(playing[i], episodes, *test_);
+  }
+  if (selecting() && episodes > 0)
+    for (const CandidateTest& r : out)
+      scores_[std::size_t(r.candidate)] =
+          cfg_.reward_alpha * scores_[std::size_t(r.candidate)] + (1.0 - cfg_.reward_alpha) * r.return_mean;
   tested_once_ = true;
   last_test_t_ = t_env_;
   return out;
@@ -131,7 +198,8 @@ std::vector<CandidateTest> Finetuner::test(int episodes) {
 
 void Finetuner::save(std::ostream& out) const {
   namespace bin = marl::bin;
-  bin::write_tag(out, "spd.finetuner.v1");
+  // Sequential keeps the layout it always had; rounds adds every candidate's streams at the end.
+  bin::write_tag(out, rounds() ? "spd.finetuner.rounds.v1" : "spd.finetuner.v1");
   bin::write<std::int32_t>(out, candidates());
   for (int l : labels_) bin::write<std::int32_t>(out, l);
   bin::write<std::int32_t>(out, current_);
@@ -143,19 +211,24 @@ void Finetuner::save(std::ostream& out) const {
   bin::write<std::int64_t>(out, dropped_updates_);
   bin::write<std::uint8_t>(out, tested_once_ ? 1 : 0);
   for (double s : scores_) bin::write<double>(out, s);
-  bin::write_string(out, marl::bin::rng_text(rng_));
-  bin::write_string(out, marl::bin::rng_text(test_rng_));
-  bin::write_string(out, env_->rng_state());
-  bin::write_string(out, test_env_->rng_state());
+  bin::write_string(out, marl::bin::rng_text(main_->rng));
+  bin::write_string(out, marl::bin::rng_text(test_->rng));
+  bin::write_string(out, main_->env->rng_state());
+  bin::write_string(out, test_->env->rng_state());
   for (const marl::Team& t : teams_) {
     bin::write<std::uint8_t>(out, t.learner ? 1 : 0);
     if (t.learner) t.save(out);
   }
+  for (std::size_t k = 0; k < train_streams_.size(); ++k)
+    for (const SkillStream* st : {&train_streams_[k], &test_streams_[k]}) {
+      bin::write_string(out, marl::bin::rng_text(st->rng));
+      bin::write_string(out, st->env->rng_state());
+    }
 }
 
 void Finetuner::load(std::istream& in) {
   namespace bin = marl::bin;
-  bin::expect_tag(in, "spd.finetuner.v1");
+  bin::expect_tag(in, rounds() ? "spd.finetuner.rounds.v1" : "spd.finetuner.v1");
   const int n = bin::read<std::int32_t>(in, "candidate count");
   if (n != candidates())
     throw std::runtime_error("checkpoint holds " + std::to_string(n) + " candidate teams, this run " +
@@ -172,10 +245,10 @@ void Finetuner::load(std::istream& in) {
   dropped_updates_ = bin::read<std::int64_t>(in, "dropped updates");
   tested_once_ = bin::read<std::uint8_t>(in, "tested flag") != 0;
   for (double& s : scores_) s = bin::read<double>(in, "score");
-  marl::bin::set_rng(rng_, bin::read_string(in, "finetuner rng"));
-  marl::bin::set_rng(test_rng_, bin::read_string(in, "test rng"));
-  env_->set_rng_state(bin::read_string(in, "env rng"));
-  test_env_->set_rng_state(bin::read_string(in, "test env rng"));
+  marl::bin::set_rng(main_->rng, bin::read_string(in, "finetuner rng"));
+  marl::bin::set_rng(test_->rng, bin::read_string(in, "test rng"));
+  main_->env->set_rng_state(bin::read_string(in, "env rng"));
+  test_->env->set_rng_state(bin::read_string(in, "test env rng"));
   for (marl::Team& t : teams_) {
     if (bin::read<std::uint8_t>(in, "team flag") == 0) {
       t.learner.reset();
@@ -185,6 +258,11 @@ void Finetuner::load(std::istream& in) {
     if (!t.learner) throw std::runtime_error("checkpoint: a dropped team is present");
     t.load(in);
   }
+  for (std::size_t k = 0; k < train_streams_.size(); ++k)
+    for (SkillStream* st : {&train_streams_[k], &test_streams_[k]}) {
+      marl::bin::set_rng(st->rng, bin::read_string(in, "candidate rng"));
+      st->env->set_rng_state(bin::read_string(in, "candidate env rng"));
+    }
 }
 
 }  // namespace spd::url

@@ -8,6 +8,10 @@
 // the others are dropped, and exploration restarts from qmix.epsilon_start (measured from judge_t).
 // The winner keeps its replay buffer and trains alone until t_max. Counters are global, as in
 // pretraining (epsilon, target copies every target_update_interval episodes of all candidates).
+// finetune.schedule = rounds: the selection plays every candidate once per round, each in its own
+// environments with its own generators, on finetune.workers threads; the choice falls at the first
+// round that starts at t_env >= judge_t; the results do not depend on the number of workers.
+#include <functional>
 #include <iosfwd>
 #include <memory>
 #include <random>
@@ -19,6 +23,7 @@
 #include "marl/runner.hpp"
 #include "marl/team.hpp"
 #include "url/finetune_config.hpp"
+#include "url/parallel_skills.hpp"
 
 namespace spd::url {
 
@@ -40,16 +45,25 @@ struct CandidateTest {
 
 class Finetuner {
  public:
+  using EnvMaker = std::function<std::unique_ptr<envs::MultiAgentEnv>(std::uint64_t seed)>;
   // One fresh learner per entry of `labels` (the pretrained skill numbers, for logs; -1 for a
   // team from scratch), each initialised from its own seed; load pretrained weights through
   // learner(k).start_from(...) before the first episode. env plays the training episodes,
-  // test_env the greedy tests (its own random stream).
+  // test_env the greedy tests (its own random stream). finetune.schedule = sequential only.
   Finetuner(std::unique_ptr<envs::MultiAgentEnv> env, std::unique_ptr<envs::MultiAgentEnv> test_env,
             const marl::QmixConfig& qmix, const FinetuneConfig& config, std::vector<int> labels, std::uint64_t seed);
+  // Either schedule: env = make_env(seed), test_env = make_env(seed + 7919), and under rounds a
+  // training and a test environment per candidate.
+  Finetuner(const EnvMaker& make_env, const marl::QmixConfig& qmix, const FinetuneConfig& config,
+            std::vector<int> labels, std::uint64_t seed);
   Finetuner(const Finetuner&) = delete;
   Finetuner& operator=(const Finetuner&) = delete;
+  ~Finetuner();
 
+  // Sequential: the next candidate's (or the chosen one's) episode and update.
   FinetuneEpisode train_episode();
+  // train_episode (sequential, or once chosen), or a round of every candidate (rounds selection).
+  std::vector<FinetuneEpisode> train_step();
   // Greedy episodes: every remaining candidate while selecting (and the scores are updated),
   // else the chosen one.
   std::vector<CandidateTest> test(int episodes);
@@ -73,20 +87,25 @@ class Finetuner {
   void load(std::istream& in);
 
  private:
+  Finetuner(std::unique_ptr<envs::MultiAgentEnv> env, std::unique_ptr<envs::MultiAgentEnv> test_env,
+            const marl::QmixConfig& qmix, const FinetuneConfig& config, std::vector<int> labels, std::uint64_t seed,
+            bool rounds_streams);
   void choose();
+  bool rounds() const { return cfg_.schedule == SkillSchedule::Rounds; }
+  // Candidate k's episode in stream s, its buffer insertion and update (target copies counted
+  // by episode_number).
+  FinetuneEpisode play_and_learn(int k, double epsilon, long long episode_number, SkillStream& s);
+  CandidateTest test_candidate(int k, int episodes, SkillStream& s) const;
 
-  std::unique_ptr<envs::MultiAgentEnv> env_, test_env_;
   envs::EnvSpec spec_;
   marl::QmixConfig qmix_;
   FinetuneConfig cfg_;
   std::vector<int> labels_;
   std::vector<marl::Team> teams_;  // a dropped team (the selection) holds nulls
   std::vector<double> scores_;
-  marl::Controller controller_;
   marl::EpsilonSchedule select_schedule_, main_schedule_;
-  std::mt19937_64 rng_, test_rng_;
-  marl::Episode episode_buf_;
-  marl::Batch batch_;
+  std::unique_ptr<SkillStream> main_, test_;             // sequential's training and test streams
+  std::vector<SkillStream> train_streams_, test_streams_;  // rounds: candidate k's
   int current_ = -1, chosen_ = -1;
   long long t_env_ = 0, episode_ = 0, last_test_t_ = 0, main_start_t_ = 0, dropped_updates_ = 0;
   bool tested_once_ = false;

@@ -1,15 +1,9 @@
 #include "url/pretrainer.hpp"
 
-#include <omp.h>
-
-#include <Eigen/Core>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <exception>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "envs/env_shape.hpp"
 #include "marl/binary_io.hpp"
@@ -28,47 +22,7 @@ const envs::EnvSpec& checked_spec(const std::unique_ptr<envs::MultiAgentEnv>& en
   return spec;
 }
 
-// Skill z's own seed under the rounds schedule (splitmix64 of the run's seed and z), so each
-// skill's environment and generator are streams of their own, whoever plays them.
-std::uint64_t stream_seed(std::uint64_t seed, int skill) {
-  std::uint64_t x = seed + 0x9E3779B97F4A7C15ull * (std::uint64_t(skill) + 1);
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-// fn(0 .. count-1) on `workers` threads, each taking the next index; every thread's OpenMP loops
-// get an equal share of this thread's OpenMP threads. Rethrows the first failure.
-void for_each_parallel(int count, int workers, const std::function<void(int)>& fn) {
-  workers = std::min(workers, count);
-  if (workers <= 1) {
-    for (int i = 0; i < count; ++i) fn(i);
-    return;
-  }
-  const int inner = std::max(1, omp_get_max_threads() / workers);
-  std::atomic<int> next{0};
-  std::vector<std::exception_ptr> failed(static_cast<std::size_t>(workers));
-  std::vector<std::thread> threads;
-  for (int w = 0; w < workers; ++w)
-    threads.emplace_back([&, w] {
-      omp_set_num_threads(inner);  // a new thread's OpenMP settings are its own
-      try {
-        for (int i; (i = next.fetch_add(1)) < count;) fn(i);
-      } catch (...) {
-        failed[std::size_t(w)] = std::current_exception();
-        next.store(count);
-      }
-    });
-  for (std::thread& t : threads) t.join();
-  for (const std::exception_ptr& e : failed)
-    if (e) std::rethrow_exception(e);
-}
-
 }  // namespace
-
-Pretrainer::Stream::Stream(std::unique_ptr<envs::MultiAgentEnv> e, const envs::EnvSpec& spec,
-                           const marl::AgentInputLayout& layout, int hidden, std::uint64_t rng_seed)
-    : env(std::move(e)), rng(rng_seed), controller(spec, layout, hidden), episode(spec) {}
 
 Pretrainer::Pretrainer(std::unique_ptr<envs::MultiAgentEnv> env, const marl::QmixConfig& qmix, const UrlConfig& url,
                        std::uint64_t seed)
@@ -91,7 +45,7 @@ Pretrainer::Pretrainer(const EnvMaker& make_env, const marl::QmixConfig& qmix, c
   spec_ = checked_spec(env);
   const marl::AgentInputLayout layout = marl::agent_input_layout(spec_, qmix);
   const int nodes = env->synergy_nodes();
-  main_ = std::make_unique<Stream>(std::move(env), spec_, layout, qmix.rnn_hidden_dim, seed ^ 0x5DEECE66Dull);
+  main_ = std::make_unique<SkillStream>(std::move(env), spec_, layout, qmix.rnn_hidden_dim, seed ^ 0x5DEECE66Dull);
   check_rounds_setup();
   for (int z = 0; z < url.skills; ++z) {
     // Each skill its own initialisation, as Z independently constructed learners.
@@ -106,9 +60,7 @@ Pretrainer::Pretrainer(const EnvMaker& make_env, const marl::QmixConfig& qmix, c
       streams_.emplace_back(std::move(e), spec_, layout, qmix.rnn_hidden_dim, stream_seed(seed, z) ^ 0x5DEECE66Dull);
       if (owner_of(z) == group_->rank()) owned_.push_back(z);
     }
-    // Eigen sizes a product's blocks by its thread count, which changes the last bits: one thread
-    // keeps a round's results the same for any url.workers (OpenMP loops are split exactly).
-    Eigen::setNbThreads(1);
+    single_threaded_products();
   }
   reward_ = make_unsupervised_reward(url, nodes);
 }
@@ -136,7 +88,7 @@ int Pretrainer::next_skill() {
   return (current_ + 1) % skills();
 }
 
-RoundEpisode Pretrainer::play(int skill, const Phase& phase, Stream& s) {
+RoundEpisode Pretrainer::play(int skill, const Phase& phase, SkillStream& s) {
   RoundEpisode round;
   SkillEpisode& out = round.report;
   PretrainTimes& times = round.times;
@@ -216,7 +168,7 @@ SkillEpisode Pretrainer::train_episode() {
 }
 
 RoundEpisode Pretrainer::train_in_round(int skill, long long episode_number) {
-  Stream& st = streams_[std::size_t(skill)];
+  SkillStream& st = streams_[std::size_t(skill)];
   RoundEpisode played = play(skill, Phase{schedule_.at(t_env_), true, false}, st);
   SkillEpisode& out = played.report;
   marl::Team& s = skills_[std::size_t(skill)];
@@ -316,14 +268,14 @@ std::vector<SkillEpisode> Pretrainer::test(int episodes) {
 // A skill's part of a rounds checkpoint: its team, then its stream's generators.
 void Pretrainer::write_skill(std::ostream& out, int skill) const {
   skills_[std::size_t(skill)].save(out);
-  const Stream& s = streams_[std::size_t(skill)];
+  const SkillStream& s = streams_[std::size_t(skill)];
   marl::bin::write_string(out, marl::bin::rng_text(s.rng));
   marl::bin::write_string(out, s.env->rng_state());
 }
 
 void Pretrainer::read_skill(std::istream& in, int skill) {
   skills_[std::size_t(skill)].load(in);
-  Stream& s = streams_[std::size_t(skill)];
+  SkillStream& s = streams_[std::size_t(skill)];
   marl::bin::set_rng(s.rng, marl::bin::read_string(in, "skill rng"));
   s.env->set_rng_state(marl::bin::read_string(in, "skill env rng"));
 }

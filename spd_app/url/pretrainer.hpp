@@ -25,6 +25,7 @@
 #include "marl/qmix_learner.hpp"
 #include "marl/runner.hpp"
 #include "marl/team.hpp"
+#include "url/parallel_skills.hpp"
 #include "url/skill_episode.hpp"
 #include "url/unsupervised_reward.hpp"
 
@@ -75,17 +76,6 @@ class Pretrainer {
   void load(std::istream& in);
 
  private:
-  // What a skill plays with: its environment, generator and scratch (sequential: one for all).
-  struct Stream {
-    Stream(std::unique_ptr<envs::MultiAgentEnv> env, const envs::EnvSpec& spec, const marl::AgentInputLayout& layout,
-           int hidden, std::uint64_t rng_seed);
-    std::unique_ptr<envs::MultiAgentEnv> env;
-    std::mt19937_64 rng;
-    marl::Controller controller;
-    marl::Episode episode;
-    marl::Batch batch;
-    std::vector<float> positions, rewards;
-  };
   struct Phase {  // how play() treats an episode
     double epsilon = 0.0;
     bool training = false;     // exploring: its rewards may end a DIAYN episode step
@@ -93,7 +83,7 @@ class Pretrainer {
   };
 
   void check_rounds_setup() const;
-  RoundEpisode play(int skill, const Phase& phase, Stream& s);
+  RoundEpisode play(int skill, const Phase& phase, SkillStream& s);
   RoundEpisode train_in_round(int skill, long long episode_number);
   int next_skill();
   int owner_of(int skill) const { return skill % group_->size(); }
@@ -106,8 +96,8 @@ class Pretrainer {
   UrlConfig url_;
   std::unique_ptr<SingleProcess> alone_;  // the group when none is given
   ProcessGroup* group_;
-  std::unique_ptr<Stream> main_;          // sequential's stream; rounds: spec and the round generator
-  std::vector<Stream> streams_;           // rounds: skill z's stream (played by its owner only)
+  std::unique_ptr<SkillStream> main_;     // sequential's stream; rounds: spec and the round generator
+  std::vector<SkillStream> streams_;          // rounds: skill z's stream (played by its owner only)
   std::vector<int> owned_;                // rounds: the skills this process plays
   std::vector<marl::Team> skills_;
   std::unique_ptr<UnsupervisedReward> reward_;

@@ -1,7 +1,8 @@
 // The rounds schedule of pretraining (url.schedule = rounds): a round plays every skill once in
 // skill order; the results do not depend on url.workers, nor on how many processes share the
 // skills (here: ranks simulated by threads of this process, exchanging through memory); a
-// restored rounds pretrainer continues exactly; bad set-ups are refused by name.
+// restored rounds pretrainer continues exactly; bad set-ups are refused by name. The same for
+// fine-tuning's selection phase (finetune.schedule = rounds).
 #include <doctest/doctest.h>
 
 #include <barrier>
@@ -10,6 +11,7 @@
 
 #include "envs/mpe_tag.hpp"
 #include "tiny_qmix.hpp"
+#include "url/finetuner.hpp"
 #include "url/pretrainer.hpp"
 
 using namespace spd;
@@ -211,4 +213,73 @@ TEST_CASE("url: rounds set-ups that cannot work are refused by name") {
   seq.schedule = url::SkillSchedule::Sequential;
   CHECK_THROWS_WITH_AS(url::Pretrainer(mpe(), tiny_qmix(), seq, 1, &s0), doctest::Contains("need url.schedule = rounds"),
                        std::invalid_argument);
+}
+
+namespace {
+
+url::FinetuneConfig rounds_finetune(int workers) {
+  url::FinetuneConfig f;
+  f.judge_t = 400;  // two rounds of three 50-step episodes, then the choice
+  f.schedule = url::SkillSchedule::Rounds;
+  f.workers = workers;
+  return f;
+}
+
+// Rounds and tests through the selection and past the choice: every episode's return and loss,
+// the scores, the choice and the final state.
+struct Tuned {
+  std::vector<double> values;
+  int chosen = -1;
+  std::string state;
+};
+void tune(url::Finetuner& f, int steps, Tuned& out) {
+  while (f.t_env() < steps) {
+    for (const url::FinetuneEpisode& e : f.train_step()) {
+      out.values.push_back(e.env_return);
+      out.values.push_back(e.stats.loss);
+      out.values.push_back(e.chose_now ? 1.0 : 0.0);
+    }
+    if (f.t_env() % 300 == 0)
+      for (const url::CandidateTest& t : f.test(2)) out.values.push_back(t.return_mean);
+  }
+  out.values.insert(out.values.end(), f.scores().begin(), f.scores().end());
+  out.chosen = f.chosen();
+  std::ostringstream s;
+  f.save(s);
+  out.state = s.str();
+}
+
+}  // namespace
+
+TEST_CASE("url: a rounds selection phase gives identical results with 1 or 2 workers and resumes exactly") {
+  Tuned one, two, resumed;
+  {
+    url::Finetuner f(mpe(), tiny_qmix(), rounds_finetune(1), {0, 1, 2}, 5);
+    tune(f, 1200, one);
+  }
+  {
+    url::Finetuner f(mpe(), tiny_qmix(), rounds_finetune(2), {0, 1, 2}, 5);
+    tune(f, 1200, two);
+  }
+  CHECK(one.chosen >= 0);  // chosen at the first round from t_env 400 on
+  CHECK(one.values == two.values);
+  CHECK(one.chosen == two.chosen);
+  CHECK(one.state == two.state);
+  {
+    url::Finetuner f(mpe(), tiny_qmix(), rounds_finetune(2), {0, 1, 2}, 5);
+    Tuned first;
+    tune(f, 300, first);  // mid-selection
+    url::Finetuner g(mpe(), tiny_qmix(), rounds_finetune(1), {0, 1, 2}, 5);
+    std::istringstream in(first.state);
+    g.load(in);
+    tune(g, 1200, resumed);
+  }
+  CHECK(resumed.state == one.state);
+  url::FinetuneConfig bad = rounds_finetune(2);
+  bad.schedule = url::SkillSchedule::Sequential;
+  CHECK_THROWS_WITH_AS(url::Finetuner(mpe(), tiny_qmix(), bad, {0, 1}, 5), doctest::Contains("needs finetune.schedule = rounds"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(url::Finetuner(envs::make_mpe_tag(envs::spd_tag_preset(), 1), envs::make_mpe_tag(envs::spd_tag_preset(), 2),
+                                      tiny_qmix(), rounds_finetune(1), {0, 1}, 5),
+                       doctest::Contains("environments per candidate"), std::invalid_argument);
 }

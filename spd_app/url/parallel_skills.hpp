@@ -1,0 +1,43 @@
+#pragma once
+// What the rounds schedule (url.schedule / finetune.schedule = rounds; docs/spd_app.md, "Skills in
+// parallel") needs to play skills side by side: each skill's own stream (environment, generator,
+// acting and batch scratch) seeded from the run's seed and the skill, and a loop over skills on
+// worker threads that share this thread's OpenMP threads without oversubscribing.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "envs/env.hpp"
+#include "marl/agent_network.hpp"
+#include "marl/controller.hpp"
+#include "marl/episode.hpp"
+
+namespace spd::url {
+
+// Skill z's own seed (splitmix64 of the run's seed and z): its streams are its own, whoever plays it.
+std::uint64_t stream_seed(std::uint64_t seed, int skill);
+
+struct SkillStream {
+  SkillStream(std::unique_ptr<envs::MultiAgentEnv> env, const envs::EnvSpec& spec, const marl::AgentInputLayout& layout,
+              int hidden, std::uint64_t rng_seed);
+  std::unique_ptr<envs::MultiAgentEnv> env;
+  std::mt19937_64 rng;
+  marl::Controller controller;
+  marl::Episode episode;
+  marl::Batch batch;
+  std::vector<float> positions, rewards;  // pretraining's per-episode scratch
+};
+
+// fn(0 .. count-1) on min(workers, count) threads, each taking the next index; each thread's
+// OpenMP loops get omp_get_max_threads() / workers threads (at least 1). workers <= 1 runs in
+// this thread. Rethrows the first failure once all threads have stopped.
+void for_each_parallel(int count, int workers, const std::function<void(int)>& fn);
+
+// Eigen sizes a product's blocks by its thread count, which changes the last bits of a result:
+// the rounds schedule runs Eigen's products on one thread so results do not depend on the
+// number of workers (Eigen's setting is process-wide).
+void single_threaded_products();
+
+}  // namespace spd::url
