@@ -27,3 +27,9 @@ if(TARGET spd_cli)
   add_executable(spd_reward_stopping spd_reward_stopping.cpp)
   target_link_libraries(spd_reward_stopping PRIVATE spd_cli gwot_build_flags)
 endif()
+# One round's exchange under MPI, through spd_app's ProcessGroup (docs/benchmarks.md, "Skills in
+# parallel"); with MPI only.
+if(TARGET spd_cli AND SPD_APP_WITH_MPI)
+  add_executable(rounds_allgather rounds_allgather.cpp)
+  target_link_libraries(rounds_allgather PRIVATE spd_cli gwot_build_flags)
+endif()

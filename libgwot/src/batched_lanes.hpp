@@ -1,5 +1,5 @@
 // SIMD lanes of the batched GW solver (included by batched.cpp only): vector types of one
-// AVX-512 register's width on any instruction set, lane masks, masked select / divide, a
+// register's width (AVX-512, else 32 bytes) on any instruction set, lane masks, masked select / divide, a
 // lane-wise exp, integer lane counters, and flushing subnormals for the solver's duration.
 #pragma once
 
@@ -22,15 +22,24 @@ namespace gwot {
 namespace {  // internal linkage, as when it was part of batched.cpp, its only includer
 
 // ---------------------------------------------------------------------------------------------
-// SIMD lanes. A Lane holds one value of W problems (8 doubles or 16 floats: one AVX-512
-// register); GCC / Clang vector extensions give its arithmetic on any instruction set. A Mask
-// holds one bit per lane (bit l: lane l). With AVX-512 the masked operations below are single
-// instructions on k-registers; otherwise they are built from vector compares.
-typedef double gwot_v8d __attribute__((vector_size(64)));
-typedef long long gwot_v8l __attribute__((vector_size(64)));
-typedef float gwot_v16f __attribute__((vector_size(64)));
-typedef int gwot_v16i __attribute__((vector_size(64)));
-typedef int gwot_v8i __attribute__((vector_size(32)));
+// SIMD lanes. A Lane holds one value of W problems: one AVX-512 register (8 doubles or 16
+// floats) when the build targets AVX-512, else 32 bytes (4 doubles or 8 floats: one AVX
+// register), so that a block's working set stays in the 16 registers AVX2 has (64-byte lanes
+// there spill most of the sweep to the stack: 3 times slower on an AVX2 EPYC, docs/benchmarks.md).
+// GCC / Clang vector extensions give its arithmetic on any instruction set. Each lane runs its
+// own problem's operations, so the values do not depend on W. A Mask holds one bit per lane
+// (bit l: lane l). With AVX-512 the masked operations below are single instructions on
+// k-registers; otherwise they are built from vector compares.
+#if defined(__AVX512F__)
+#define GWOT_LANE_BYTES 64
+#else
+#define GWOT_LANE_BYTES 32
+#endif
+typedef double gwot_vd __attribute__((vector_size(GWOT_LANE_BYTES)));
+typedef long long gwot_vl __attribute__((vector_size(GWOT_LANE_BYTES)));
+typedef float gwot_vf __attribute__((vector_size(GWOT_LANE_BYTES)));
+typedef int gwot_vi __attribute__((vector_size(GWOT_LANE_BYTES)));
+typedef int gwot_vdi __attribute__((vector_size(GWOT_LANE_BYTES / 2)));  // one int per double lane
 
 using Mask = unsigned;
 
@@ -38,19 +47,19 @@ template <class S>
 struct SimdTypes;
 template <>
 struct SimdTypes<double> {
-  using V = gwot_v8d;
-  using I = gwot_v8l;  // the same lanes as integers (bit masks, compare results)
+  using V = gwot_vd;
+  using I = gwot_vl;  // the same lanes as integers (bit masks, compare results)
   using IE = long long;
-  using Int = gwot_v8i;  // one int per lane
-  static constexpr int W = 8;
+  using Int = gwot_vdi;  // one int per lane
+  static constexpr int W = GWOT_LANE_BYTES / 8;
 };
 template <>
 struct SimdTypes<float> {
-  using V = gwot_v16f;
-  using I = gwot_v16i;
+  using V = gwot_vf;
+  using I = gwot_vi;
   using IE = int;
-  using Int = gwot_v16i;
-  static constexpr int W = 16;
+  using Int = gwot_vi;
+  static constexpr int W = GWOT_LANE_BYTES / 4;
 };
 
 template <class S>
@@ -65,11 +74,11 @@ constexpr Mask all_lanes() {
 template <class V>
 struct LaneOf;
 template <>
-struct LaneOf<gwot_v8d> {
+struct LaneOf<gwot_vd> {
   using S = double;
 };
 template <>
-struct LaneOf<gwot_v16f> {
+struct LaneOf<gwot_vf> {
   using S = float;
 };
 template <class V>
@@ -112,27 +121,27 @@ inline V vabs(V x) {
 
 #if defined(__AVX512F__)
 // m ? a : b, lane by lane.
-inline gwot_v8d select(Mask m, gwot_v8d a, gwot_v8d b) { return _mm512_mask_blend_pd(__mmask8(m), b, a); }
-inline gwot_v16f select(Mask m, gwot_v16f a, gwot_v16f b) { return _mm512_mask_blend_ps(__mmask16(m), b, a); }
+inline gwot_vd select(Mask m, gwot_vd a, gwot_vd b) { return _mm512_mask_blend_pd(__mmask8(m), b, a); }
+inline gwot_vf select(Mask m, gwot_vf a, gwot_vf b) { return _mm512_mask_blend_ps(__mmask16(m), b, a); }
 // m ? n / d : old (one masked division).
-inline gwot_v8d select_div(Mask m, gwot_v8d n, gwot_v8d d, gwot_v8d old) {
+inline gwot_vd select_div(Mask m, gwot_vd n, gwot_vd d, gwot_vd old) {
   return _mm512_mask_div_pd(old, __mmask8(m), n, d);
 }
-inline gwot_v16f select_div(Mask m, gwot_v16f n, gwot_v16f d, gwot_v16f old) {
+inline gwot_vf select_div(Mask m, gwot_vf n, gwot_vf d, gwot_vf old) {
   return _mm512_mask_div_ps(old, __mmask16(m), n, d);
 }
 // Lanes where a > b (false when either is NaN).
-inline Mask greater(gwot_v8d a, gwot_v8d b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
-inline Mask greater(gwot_v16f a, gwot_v16f b) { return _mm512_cmp_ps_mask(a, b, _CMP_GT_OQ); }
+inline Mask greater(gwot_vd a, gwot_vd b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
+inline Mask greater(gwot_vf a, gwot_vf b) { return _mm512_cmp_ps_mask(a, b, _CMP_GT_OQ); }
 // Lanes where a <= b (false when either is NaN).
-inline Mask at_most(gwot_v8d a, gwot_v8d b) { return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ); }
-inline Mask at_most(gwot_v16f a, gwot_v16f b) { return _mm512_cmp_ps_mask(a, b, _CMP_LE_OQ); }
+inline Mask at_most(gwot_vd a, gwot_vd b) { return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ); }
+inline Mask at_most(gwot_vf a, gwot_vf b) { return _mm512_cmp_ps_mask(a, b, _CMP_LE_OQ); }
 // Lanes where x == 0 (false for NaN).
-inline Mask is_zero(gwot_v8d x) { return _mm512_cmp_pd_mask(x, _mm512_setzero_pd(), _CMP_EQ_OQ); }
-inline Mask is_zero(gwot_v16f x) { return _mm512_cmp_ps_mask(x, _mm512_setzero_ps(), _CMP_EQ_OQ); }
+inline Mask is_zero(gwot_vd x) { return _mm512_cmp_pd_mask(x, _mm512_setzero_pd(), _CMP_EQ_OQ); }
+inline Mask is_zero(gwot_vf x) { return _mm512_cmp_ps_mask(x, _mm512_setzero_ps(), _CMP_EQ_OQ); }
 // std::min(a, b) lane by lane: (b < a) ? b : a (a when either is NaN).
-inline gwot_v8d vmin(gwot_v8d a, gwot_v8d b) { return _mm512_min_pd(b, a); }
-inline gwot_v16f vmin(gwot_v16f a, gwot_v16f b) { return _mm512_min_ps(b, a); }
+inline gwot_vd vmin(gwot_vd a, gwot_vd b) { return _mm512_min_pd(b, a); }
+inline gwot_vf vmin(gwot_vf a, gwot_vf b) { return _mm512_min_ps(b, a); }
 #else
 template <class V>
 inline V select(Mask m, V a, V b) {
@@ -183,7 +192,7 @@ struct ExpConstants {
 };
 #if defined(__AVX512F__)
 // n by vroundscale, 2^n by vscalef.
-inline gwot_v8d vexp(gwot_v8d x0) {
+inline gwot_vd vexp(gwot_vd x0) {
   using C = ExpConstants;
   const __m512d x = _mm512_min_pd(_mm512_set1_pd(C::d_hi), _mm512_max_pd(_mm512_set1_pd(C::d_lo), x0));
   const __m512d n = _mm512_roundscale_pd(_mm512_mul_pd(x, _mm512_set1_pd(1.4426950408889634074)),
@@ -194,7 +203,7 @@ inline gwot_v8d vexp(gwot_v8d x0) {
   for (int k = 1; k < 12; ++k) p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(C::d_poly[k]));
   return _mm512_scalef_pd(p, n);
 }
-inline gwot_v16f vexp(gwot_v16f x0) {
+inline gwot_vf vexp(gwot_vf x0) {
   using C = ExpConstants;
   const __m512 x = _mm512_min_ps(_mm512_set1_ps(float(C::f_hi)), _mm512_max_ps(_mm512_set1_ps(float(C::f_lo)), x0));
   const __m512 n = _mm512_roundscale_ps(_mm512_mul_ps(x, _mm512_set1_ps(1.44269504088896341f)),
@@ -246,14 +255,14 @@ inline int lane_count(Mask m) { return std::popcount(m); }
 // Per-lane integers (iteration counters): m ? a : b, the lanes where x >= t, and x + 1 in
 // the lanes of m.
 #if defined(__AVX512F__) && defined(__AVX512VL__)
-inline gwot_v8i int_select(Mask m, gwot_v8i a, gwot_v8i b) {
-  return (gwot_v8i)_mm256_mask_blend_epi32(__mmask8(m), (__m256i)b, (__m256i)a);
+inline gwot_vdi int_select(Mask m, gwot_vdi a, gwot_vdi b) {
+  return (gwot_vdi)_mm256_mask_blend_epi32(__mmask8(m), (__m256i)b, (__m256i)a);
 }
-inline gwot_v16i int_select(Mask m, gwot_v16i a, gwot_v16i b) {
-  return (gwot_v16i)_mm512_mask_blend_epi32(__mmask16(m), (__m512i)b, (__m512i)a);
+inline gwot_vi int_select(Mask m, gwot_vi a, gwot_vi b) {
+  return (gwot_vi)_mm512_mask_blend_epi32(__mmask16(m), (__m512i)b, (__m512i)a);
 }
-inline Mask int_at_least(gwot_v8i x, int t) { return _mm256_cmpge_epi32_mask((__m256i)x, _mm256_set1_epi32(t)); }
-inline Mask int_at_least(gwot_v16i x, int t) { return _mm512_cmpge_epi32_mask((__m512i)x, _mm512_set1_epi32(t)); }
+inline Mask int_at_least(gwot_vdi x, int t) { return _mm256_cmpge_epi32_mask((__m256i)x, _mm256_set1_epi32(t)); }
+inline Mask int_at_least(gwot_vi x, int t) { return _mm512_cmpge_epi32_mask((__m512i)x, _mm512_set1_epi32(t)); }
 #else
 template <class IV>
 inline IV int_select(Mask m, IV a, IV b) {
