@@ -26,6 +26,9 @@ endif()
 if(TARGET spd_cli)
   add_executable(spd_reward_stopping spd_reward_stopping.cpp)
   target_link_libraries(spd_reward_stopping PRIVATE spd_cli gwot_build_flags)
+  # ... and in float against double (docs/unsupervised-rewards.md, "GW precision").
+  add_executable(spd_reward_precision spd_reward_precision.cpp)
+  target_link_libraries(spd_reward_precision PRIVATE spd_cli gwot_build_flags)
 endif()
 # One round's exchange under MPI, through spd_app's ProcessGroup (docs/benchmarks.md, "Skills in
 # parallel"); with MPI only.

@@ -19,9 +19,7 @@
 
 #include <gwot/graph_set.hpp>
 
-#include "cli/env_factory.hpp"
-#include "cli/evaluate_command.hpp"
-#include "url/synergy_graph.hpp"
+#include "run_segments.hpp"
 
 namespace {
 
@@ -44,26 +42,13 @@ struct Totals {
 }  // namespace
 
 int main(int argc, char** argv) try {
-  if (argc < 2 || argc > 4) {
-    std::fprintf(stderr, "usage: %s RUN_DIR [EPISODES_PER_SKILL=10] [DSP_REPEATS=20]\n", argv[0]);
-    return 2;
-  }
-  const int episodes = argc > 2 ? std::atoi(argv[2]) : 10;
-  const int repeats = argc > 3 ? std::atoi(argv[3]) : 20;
-  if (episodes < 1 || repeats < 1) throw std::invalid_argument("EPISODES_PER_SKILL and DSP_REPEATS must be >= 1");
-  const spd::cli::TrainedRun run = spd::cli::load_trained_run(argv[1]);
-  const auto data = spd::url::collect_greedy_samples(
-      run.policies, [&run](std::uint64_t s) { return spd::cli::make_env(run.config, s); }, episodes, 1, 1);
-  const int Z = static_cast<int>(data.skills.size()), n = data.nodes;
-  const auto nn = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
-  std::vector<std::vector<double>> graphs(data.skills.size());
-  for (int z = 0; z < Z; ++z) {
-    const auto& s = data.skills[std::size_t(z)];
-    std::vector<float> g;
-    spd::url::segment_graphs(spd::url::euclidean_synergy, {s.steps(), n, s.positions.data()}, g);
-    graphs[std::size_t(z)].assign(g.begin(), g.end());
-  }
-  std::printf("run %s (%s): %d skills, %d greedy episodes each\n", argv[1], run.algorithm.c_str(), Z, episodes);
+  const spd::bench::RunArgs args = spd::bench::run_args(argc, argv);
+  if (args.usage) return 2;
+  const int repeats = args.repeats;
+  const spd::bench::RunSegments segs = spd::bench::load_run_segments(args.run, args.episodes);
+  const auto& data = segs.data;
+  const auto& graphs = segs.graphs;
+  const int Z = segs.skills, n = segs.nodes;
 
   // Rewards of every (skill, episode) under both stopping rules, reference numerics; Safe for
   // the collapse count.
@@ -74,21 +59,8 @@ int main(int argc, char** argv) try {
   double dsp_pp = 0.0, dsp_bw = 0.0, worst_gap = 0.0;
   long long segments = 0, nearest_same = 0, steps = 0;
   Totals pp, bw;
-  for (int z = 0; z < Z; ++z) {
-    const auto& sz = data.skills[std::size_t(z)];
-    for (int e = 0; e < sz.episodes(); ++e) {
-      const int b0 = sz.episode_begin[std::size_t(e)], T = sz.episode_begin[std::size_t(e) + 1] - b0;
-      std::vector<gwot::GraphBatch<double>> others;
-      bool usable = true;
-      for (int k = 0; k < Z; ++k) {
-        if (k == z) continue;
-        const auto& sk = data.skills[std::size_t(k)];
-        const int c0 = sk.episode_begin[std::size_t(e)], B = sk.episode_begin[std::size_t(e) + 1] - c0;
-        usable = usable && B >= T;
-        others.push_back({graphs[std::size_t(k)].data() + std::size_t(c0) * nn, B, n});
-      }
-      if (!usable) continue;
-      const gwot::GraphBatch<double> cur{graphs[std::size_t(z)].data() + std::size_t(b0) * nn, T, n};
+  spd::bench::for_each_segment(segs, [&](int, int T, const gwot::GraphBatch<double>& cur,
+                                          const std::vector<gwot::GraphBatch<double>>& others) {
       auto timed = [&](const gwot::GraphSetOptions& o, Totals* t) {
         const auto start = std::chrono::steady_clock::now();
         auto r = gwot::graph_set_discrepancy(cur, others, o);
@@ -121,8 +93,7 @@ int main(int argc, char** argv) try {
         pp.problems += a.costs[k].size();
         bw.problems += b.costs[k].size();
       }
-    }
-  }
+  });
   std::printf("rewarded segments %lld (%lld steps): nearest skill equal in %lld\n", segments, steps, nearest_same);
   std::printf("  where they differ, the two skills' matched sums (batch-wide) differ by at most %.3g of the "
               "segment's mean matched sum\n", worst_gap);

@@ -77,8 +77,9 @@ RewardInfo SpdReward::segment_rewards(int skill, const SegmentView& segment, std
   std::vector<float> current, target;
   segment_graphs(zeta_, segment, current);
   if (config_.graph_scale == GraphScale::MeanDistance) divide_by_mean_distance(current, nodes_);
-  // The solver runs in double: ~20% slower than float on AVX-512 and keeps the rewards free of
-  // float round-off in the stopping tests (the graphs themselves are cached as float).
+  // The solver runs in double: it keeps the rewards free of float round-off in the stopping tests
+  // (the graphs themselves are cached as float), and on trained skills' graphs float is slower,
+  // not faster (docs/unsupervised-rewards.md, "GW precision").
   const std::vector<double> current_gw(current.begin(), current.end());
   const auto n = static_cast<gwot::Index>(nodes_);
   std::vector<std::vector<double>> targets_gw(static_cast<std::size_t>(config_.skills - 1));
