@@ -249,7 +249,9 @@ std::vector<SkillEpisode> Pretrainer::test(int episodes) {
     }
   } else {
     // The skill's owner plays; its rewards never read the skill's own cache, so every process
-    // may feed the test steps to its caches afterwards.
+    // may feed the test steps to its caches afterwards. (A test can be the first rewarded
+    // phase: the round before it may have started below t_start.)
+    if (t_env_ >= url_.t_start) reward_->prepare(main_->rng);
     const int owner = owner_of(skill);
     std::vector<RoundEpisode> played;
     if (group_->rank() == owner)

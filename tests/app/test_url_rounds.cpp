@@ -151,6 +151,17 @@ TEST_CASE("url: a round plays every skill once in skill order; caches fill befor
   CHECK_THROWS_AS(p.train_episode(), std::logic_error);
 }
 
+TEST_CASE("url: a rounds test phase may be the first rewarded one (DIAYN's discriminator is built for it)") {
+  url::UrlConfig u = rounds_url(url::Algorithm::Diayn);
+  u.t_start = 100;  // the first round starts below t_start and ends past it
+  url::Pretrainer p(mpe(), tiny_qmix(), u, 11);
+  for (const url::SkillEpisode& e : p.train_round()) CHECK_FALSE(e.reward.rewarded);
+  REQUIRE(p.t_env() >= u.t_start);
+  const auto tests = p.test(2);
+  REQUIRE(tests.size() == 2);
+  CHECK(tests[0].reward.rewarded);
+}
+
 TEST_CASE("url: rounds give identical results with 1 or 2 workers and with 1, 2 or 3 processes (SPD, DIAYN, WURL)") {
   for (url::Algorithm a : {url::Algorithm::Spd, url::Algorithm::Diayn, url::Algorithm::Wurl}) {
     CAPTURE(static_cast<int>(a));
