@@ -1,6 +1,6 @@
 #!/bin/sh
 # The main job: a short SPD pretraining on the built-in MPE predator-prey default
-# (configs/mpe_pretrain_quick.toml: Z = 10 skills, 60k steps; 8 minutes in all on 2 AMD EPYC cores),
+# (configs/mpe_pretrain_quick.toml: Z = 10 skills, 60k steps; 3.3 minutes in all on 2 AMD EPYC cores),
 # then its evaluation (DSR and d_sp, at reduced sizes) and the renders of the skills.
 # Uses the release build of scripts/build.sh. Usage: scripts/run-main.sh [RUN_DIR]
 set -eu
