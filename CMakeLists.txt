@@ -21,6 +21,7 @@ option(GWOT_WERROR "Treat compiler warnings as errors (CI builds)" OFF)
 set(GWOT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
 include(GwotCompilerFlags)
+include(GwotCompileTime)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

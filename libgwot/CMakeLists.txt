@@ -27,6 +27,7 @@ set(GWOT_SOURCES
 #   gwot::gwot        the shared library (libgwot.so)
 #   gwot::gwot_static the static library (libgwot.a)
 add_library(gwot_objects OBJECT ${GWOT_SOURCES})
+gwot_precompile_headers(gwot_objects <Eigen/Core> <Eigen/SparseCore>)
 set_target_properties(gwot_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(gwot_objects PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_features(gwot_objects PUBLIC cxx_std_20)

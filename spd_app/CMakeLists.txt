@@ -17,6 +17,11 @@ function(spd_layer name)
     target_link_libraries(spd_${name} PUBLIC ${ARGN} PRIVATE gwot_build_flags)
     # Same Eigen allocator in every translation unit, whatever ISA it is built for (see libgwot).
     target_compile_definitions(spd_${name} PUBLIC EIGEN_MAX_ALIGN_BYTES=64)
+    # Not envs: its files begin with the fp-contract pragma (envs/fp_contract_off.hpp,
+    # docs/mpe.md), which must come before every definition, a precompiled header's included.
+    if(NOT name STREQUAL "envs")
+      gwot_precompile_headers(spd_${name} ${SPD_LAYER_PCH_${name}})
+    endif()
   else()  # a layer with headers only (so far)
     add_library(spd_${name} INTERFACE)
     target_include_directories(spd_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -25,6 +30,11 @@ function(spd_layer name)
   endif()
 endfunction()
 
+# Headers a layer's files mostly include, precompiled once per layer (cmake/GwotCompileTime.cmake).
+set(SPD_LAYER_PCH_nn <Eigen/Core>)
+set(SPD_LAYER_PCH_marl <Eigen/Core>)
+set(SPD_LAYER_PCH_url <Eigen/Core>)
+set(SPD_LAYER_PCH_cli <Eigen/Core> <nlohmann/json.hpp>)
 spd_layer(common)  # header-only conventions every layer shares (common/validity.hpp)
 spd_layer(nn spd_common Eigen3::Eigen OpenMP::OpenMP_CXX)
 spd_layer(envs spd_common nlohmann_json::nlohmann_json)

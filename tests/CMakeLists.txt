@@ -13,6 +13,7 @@ add_executable(gwot_tests
   test_enum_names.cpp
 )
 target_link_libraries(gwot_tests PRIVATE gwot::gwot doctest::doctest gwot_build_flags)
+gwot_unity_build(gwot_tests 5)
 # The library's internal test hooks (libgwot/src/*_test_hooks.hpp), not installed.
 target_include_directories(gwot_tests PRIVATE ${PROJECT_SOURCE_DIR}/libgwot/src)
 add_test(NAME gwot_tests COMMAND gwot_tests "--test-case-exclude=yeast PPI*")

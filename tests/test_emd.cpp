@@ -107,12 +107,12 @@ double ssp_reference(const std::vector<int>& a, const std::vector<int>& b, const
   std::vector<std::vector<int>> flow(size_t(n), std::vector<int>(size_t(m), 0));
   std::vector<int> ra = a, rb = b;
   int units = std::accumulate(a.begin(), a.end(), 0);
-  const double inf = std::numeric_limits<double>::infinity();
+  const double unreached = std::numeric_limits<double>::infinity();
   double cost = 0.0;
   while (units-- > 0) {
     // nodes: sources 0..n-1, sinks n..n+m-1; distances from the super source (sources with
     // remaining supply start at 0).
-    std::vector<double> d(size_t(n + m), inf);
+    std::vector<double> d(size_t(n + m), unreached);
     std::vector<int> pred(size_t(n + m), -1);
     for (int i = 0; i < n; ++i)
       if (ra[size_t(i)] > 0) d[size_t(i)] = 0.0;

@@ -40,6 +40,7 @@ pybind11_add_module(gwot_python MODULE NO_EXTRAS
   bind_emd.cpp
   bind_gromov.cpp)
 target_link_libraries(gwot_python PRIVATE gwot::gwot_static gwot_build_flags)
+gwot_unity_build(gwot_python 3)
 set_target_properties(gwot_python PROPERTIES
   OUTPUT_NAME _gwot
   LIBRARY_OUTPUT_DIRECTORY "${GWOT_PY_PKG_DIR}"

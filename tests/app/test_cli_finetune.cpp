@@ -10,7 +10,7 @@ namespace fs = std::filesystem;
 using namespace spd::test;  // the tests' own helpers (temp_dir.hpp, kill_resume.hpp)
 
 namespace {
-const std::string kSmall = spd::test::kTinyRun + " run.checkpoint_interval=400";
+const std::string kSmallFinetune = spd::test::kTinyRun + " run.checkpoint_interval=400";
 }  // namespace
 
 TEST_CASE("cli: finetune selects among pretrained skills, or fine-tunes one, or starts from scratch") {
@@ -18,7 +18,7 @@ TEST_CASE("cli: finetune selects among pretrained skills, or fine-tunes one, or 
   const fs::path pre = tmp.path / "pre";
   std::string err;
   REQUIRE(run_exe("pretrain --env mpe_tag --algo spd --skills 3 --run-dir " + pre.string() +
-                      " run.t_max=600 url.t_start=300 run.test_interval=600 run.log_interval=300" + kSmall,
+                      " run.t_max=600 url.t_start=300 run.test_interval=600 run.log_interval=300" + kSmallFinetune,
                   &err) == 0);
   REQUIRE(fs::exists(pre / "models" / "skill_2.learner"));
 

@@ -15,7 +15,7 @@ using namespace spd::test;  // the tests' own helpers (temp_dir.hpp, kill_resume
 
 namespace {
 
-const std::vector<std::string> kSmall = {
+const std::vector<std::string> kSmallArgs = {
     "run.threads=1",          "qmix.rnn_hidden_dim=16",  "qmix.mixing_embed_dim=8", "qmix.hypernet_embed=16",
     "qmix.batch_size=4",      "qmix.buffer_size=50",     "run.test_nepisode=2",     "run.test_interval=2000",
     "run.log_interval=1000",  "run.checkpoint_interval=1000"};
@@ -23,7 +23,7 @@ const std::vector<std::string> kSmall = {
 std::vector<std::string> command(std::vector<std::string> head, const fs::path& dir, const std::vector<std::string>& tail) {
   head.insert(head.end(), {"--run-dir", dir.string()});
   head.insert(head.end(), tail.begin(), tail.end());
-  head.insert(head.end(), kSmall.begin(), kSmall.end());
+  head.insert(head.end(), kSmallArgs.begin(), kSmallArgs.end());
   return head;
 }
 

@@ -29,7 +29,7 @@ const char* kGoldenState = R"({
   ],
   "landmarks": [{"pos": [0.5, -0.5]}, {"pos": [-0.3, -0.3]}]
 })";
-const char* kGoldenActions = "adversary_0,adversary_1,adversary_2,agent_0\n2,1,4,3\n2,1,4,3\n2,1,4,3\n";
+const char* kGoldenActionsCsv = "adversary_0,adversary_1,adversary_2,agent_0\n2,1,4,3\n2,1,4,3\n2,1,4,3\n";
 
 struct CsvRow {
   int step = 0;
@@ -75,7 +75,7 @@ bool contains(const std::string& s, const std::string& part) {
 }  // namespace
 
 TEST_CASE("envs: replay reproduces the golden trajectory through the string API") {
-  const std::string csv = replay_mpe_csv(kGoldenState, kGoldenActions, 1);
+  const std::string csv = replay_mpe_csv(kGoldenState, kGoldenActionsCsv, 1);
   std::string header;
   const std::vector<CsvRow> rows = parse_trace(csv, &header);
   CHECK(header == "step,entity,x,y,vx,vy,reward");
@@ -179,12 +179,12 @@ TEST_CASE("envs: replay file API writes the same trace") {
   const auto actions = dir / "actions.csv";
   const auto out = dir / "trace.csv";
   std::ofstream(state) << kGoldenState;
-  std::ofstream(actions) << kGoldenActions;
+  std::ofstream(actions) << kGoldenActionsCsv;
   replay_mpe_to_csv(state, actions, out, 1);
   std::ifstream in(out);
   std::stringstream ss;
   ss << in.rdbuf();
-  CHECK(ss.str() == replay_mpe_csv(kGoldenState, kGoldenActions, 1));
+  CHECK(ss.str() == replay_mpe_csv(kGoldenState, kGoldenActionsCsv, 1));
 
   try {
     replay_mpe_to_csv(dir / "missing.json", actions, out, 1);

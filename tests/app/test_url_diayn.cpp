@@ -11,13 +11,14 @@
 #include "nn_test_util.hpp"
 #include "url/diayn_reward.hpp"
 #include "url/discriminator.hpp"
+#include "index_cast.hpp"
 
 using namespace spd::url;
 using spd::nn::Matrix;
 
 namespace {
 
-constexpr std::size_t sz(long long i) { return static_cast<std::size_t>(i); }
+using spd::test::sz;
 
 // `per_class` samples of each of `classes` clusters in `dim` dimensions: class y is centred
 // at +-spread on coordinate y % dim (sign by y / dim), with N(0, 0.1) noise.

@@ -13,7 +13,7 @@
 using namespace spd;
 
 namespace {
-marl::QmixConfig tiny_qmix() {
+marl::QmixConfig finetune_qmix() {
   marl::QmixConfig c = test::tiny_qmix();
   c.epsilon_anneal_time = 100;
   return c;
@@ -29,7 +29,7 @@ url::FinetuneConfig tiny_finetune() {
 }
 std::unique_ptr<url::Finetuner> make(std::vector<int> labels, std::uint64_t seed = 3) {
   return std::make_unique<url::Finetuner>(std::make_unique<test::CueGame>(2, 5, 1), std::make_unique<test::CueGame>(2, 5, 2),
-                                          tiny_qmix(), tiny_finetune(), std::move(labels), seed);
+                                          finetune_qmix(), tiny_finetune(), std::move(labels), seed);
 }
 std::string saved(const url::Finetuner& f) {
   std::ostringstream out;
@@ -99,7 +99,7 @@ TEST_CASE("url: selection plays candidates in turn, scores greedy tests, keeps t
 
 TEST_CASE("url: a learner starts from a pretrained one's agent, and optionally its mixer and Adam state") {
   envs::EnvSpec spec = test::CueGame(2, 5, 1).spec();
-  marl::QmixLearner source(spec, tiny_qmix(), 5);
+  marl::QmixLearner source(spec, finetune_qmix(), 5);
   std::ostringstream blob;
   source.save(blob);
   auto same = [](const nn::ParameterList& a, const nn::ParameterList& b) {
@@ -113,14 +113,14 @@ TEST_CASE("url: a learner starts from a pretrained one's agent, and optionally i
     return s.str();
   };
   {
-    marl::QmixLearner l(spec, tiny_qmix(), 6);
+    marl::QmixLearner l(spec, finetune_qmix(), 6);
     std::istringstream in(blob.str());
     l.start_from(in, false, false);
     CHECK(same(l.agent().parameters(), source.agent().parameters()));
     CHECK_FALSE(same(l.mixer().parameters(), source.mixer().parameters()));
   }
   {
-    marl::QmixLearner l(spec, tiny_qmix(), 6);
+    marl::QmixLearner l(spec, finetune_qmix(), 6);
     std::istringstream in(blob.str());
     l.start_from(in, true, true);
     CHECK(same(l.agent().parameters(), source.agent().parameters()));
@@ -128,7 +128,7 @@ TEST_CASE("url: a learner starts from a pretrained one's agent, and optionally i
     CHECK(state(l) == state(source));  // agent, mixer, both targets, optimiser: all equal
   }
   {
-    marl::QmixConfig wide = tiny_qmix();
+    marl::QmixConfig wide = finetune_qmix();
     wide.rnn_hidden_dim = 16;
     marl::QmixLearner l(spec, wide, 6);
     std::istringstream in(blob.str());

@@ -18,13 +18,13 @@
 #include "../reference_gw.hpp"
 #include "url/spd_reward.hpp"
 #include "url/synergy_graph.hpp"
+#include "index_cast.hpp"
 
 using namespace spd::url;
 
 namespace {
 
-// A function call, unlike std::size_t(n), cannot turn a declaration into a vexing parse.
-constexpr std::size_t sz(long long i) { return static_cast<std::size_t>(i); }
+using spd::test::sz;
 
 using Graph = std::vector<double>;  // n x n
 
@@ -224,7 +224,7 @@ UrlConfig tiny_config(int skills, int B) {
   return c;
 }
 
-void observe_all(UnsupervisedReward& r, int skill, const std::vector<float>& pos, int n) {
+void observe_positions(UnsupervisedReward& r, int skill, const std::vector<float>& pos, int n) {
   for (std::size_t t = 0; t < pos.size() / sz(2 * n); ++t)
     r.observe(skill, std::span<const float>(pos.data() + t * sz(2 * n), sz(2 * n)));
 }
@@ -241,7 +241,7 @@ Outcome run(const UrlConfig& c, int n, int z, const std::vector<float>& segment,
             const std::vector<std::vector<float>>& history) {
   Outcome o;
   o.reward = std::make_shared<SpdReward>(c, n);
-  for (int k = 0; k < c.skills; ++k) observe_all(*o.reward, k, history[sz(k)], n);
+  for (int k = 0; k < c.skills; ++k) observe_positions(*o.reward, k, history[sz(k)], n);
   const int T = int(segment.size()) / (2 * n);
   o.rewards.assign(sz(T), -99.0f);
   std::mt19937_64 rng(5);
@@ -434,13 +434,13 @@ TEST_CASE("url: SPD declines when T > B or another skill has fewer than B graphs
   std::vector<float> rewards(3, -5.0f);
   const auto segment = random_positions(rng, 3, n);
   std::mt19937_64 g(1);
-  observe_all(r, 1, random_positions(rng, B, n), n);
-  observe_all(r, 2, random_positions(rng, B - 1, n), n);
+  observe_positions(r, 1, random_positions(rng, B, n), n);
+  observe_positions(r, 2, random_positions(rng, B - 1, n), n);
   auto info = r.segment_rewards(0, SegmentView{3, n, segment.data()}, rewards, g);
   CHECK_FALSE(info.rewarded);
   CHECK(info.nearest_skill == -1);
   CHECK(rewards == std::vector<float>(3, -5.0f));
-  observe_all(r, 2, random_positions(rng, 1, n), n);
+  observe_positions(r, 2, random_positions(rng, 1, n), n);
   info = r.segment_rewards(0, SegmentView{3, n, segment.data()}, rewards, g);
   CHECK(info.rewarded);  // skill 0 itself has no graph: it is not a target
   CHECK(rewards != std::vector<float>(3, -5.0f));
@@ -462,7 +462,7 @@ TEST_CASE("url: SPD checkpoints restore the caches; uniform targets are fixed by
   UrlConfig c = tiny_config(3, B);
   c.target_sampling = TargetSampling::Uniform;
   SpdReward a(c, n);
-  for (int k = 0; k < 3; ++k) observe_all(a, k, random_positions(rng, 6, n), n);
+  for (int k = 0; k < 3; ++k) observe_positions(a, k, random_positions(rng, 6, n), n);
   const auto segment = random_positions(rng, 3, n);
   std::stringstream s;
   a.save(s);

@@ -12,12 +12,13 @@
 
 #include "url/sliced_transport.hpp"
 #include "url/wurl_reward.hpp"
+#include "index_cast.hpp"
 
 using namespace spd::url;
 
 namespace {
 
-constexpr std::size_t sz(long long i) { return static_cast<std::size_t>(i); }
+using spd::test::sz;
 
 std::vector<float> random_points(std::mt19937_64& rng, int count, int dim, double scale = 1.0, double shift = 0.0) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -68,7 +69,7 @@ UrlConfig wurl_config(int skills, int B) {
   return c;
 }
 
-void observe_all(UnsupervisedReward& r, int skill, const std::vector<float>& pts, int dim) {
+void observe_points(UnsupervisedReward& r, int skill, const std::vector<float>& pts, int dim) {
   for (std::size_t t = 0; t < pts.size() / sz(dim); ++t) r.observe(skill, std::span<const float>(pts.data() + t * sz(dim), sz(dim)));
 }
 
@@ -130,8 +131,8 @@ TEST_CASE("url: WURL rewards are the nearest other skill's per-step costs times 
   for (int k = 0; k < Z; ++k) {
     const auto older = random_points(rng, 3, dim, 1.0, 10.0);  // pushed out of the target batch
     recent[sz(k)] = random_points(rng, B, dim, 1.0, 0.8 * k);
-    observe_all(r, k, older, dim);
-    observe_all(r, k, recent[sz(k)], dim);
+    observe_points(r, k, older, dim);
+    observe_points(r, k, recent[sz(k)], dim);
   }
   const auto segment = random_points(rng, T, dim, 1.0, 1.5);  // nearest: skill 2 (shift 1.6)
   std::vector<float> rewards(sz(T));
@@ -170,7 +171,7 @@ TEST_CASE("url: a WURL reward belongs to its own step (no permutation by project
   WurlReward r(c, n);
   std::mt19937_64 rng(5);
   const auto target = random_points(rng, B, dim);
-  observe_all(r, 0, target, dim);
+  observe_points(r, 0, target, dim);
   std::vector<float> segment = target;
   std::swap_ranges(segment.begin(), segment.begin() + dim, segment.begin() + 3 * dim);  // another order
   for (int d = 0; d < dim; ++d) segment[sz(2 * dim + d)] += 20.0f;
@@ -198,7 +199,7 @@ TEST_CASE("url: url.wurl_rewards = reference puts the costs in the reference's g
     auto rewards_of = [&](WurlRewards mode, RewardInfo& info) {
       c.wurl_rewards = mode;
       WurlReward r(c, n);
-      observe_all(r, 0, target, dim);
+      observe_points(r, 0, target, dim);
       std::vector<float> rewards(sz(B));
       std::mt19937_64 g(1);
       info = r.segment_rewards(1, SegmentView{B, n, segment.data()}, rewards, g);
@@ -234,14 +235,14 @@ TEST_CASE("url: WURL declines on short caches, allows T > B, and restores its ca
   UrlConfig c = wurl_config(3, B);
   WurlReward r(c, n);
   std::mt19937_64 rng(8);
-  observe_all(r, 0, random_points(rng, B, dim), dim);
-  observe_all(r, 2, random_points(rng, B - 1, dim), dim);
+  observe_points(r, 0, random_points(rng, B, dim), dim);
+  observe_points(r, 2, random_points(rng, B - 1, dim), dim);
   const auto seg = random_points(rng, 5, dim);
   std::vector<float> rewards(5, -3.0f);
   std::mt19937_64 g(1);
   CHECK_FALSE(r.segment_rewards(1, SegmentView{5, n, seg.data()}, rewards, g).rewarded);
   CHECK(rewards == std::vector<float>(5, -3.0f));
-  observe_all(r, 2, random_points(rng, 1, dim), dim);
+  observe_points(r, 2, random_points(rng, 1, dim), dim);
   std::stringstream s;
   r.save(s);
   WurlReward q(c, n);
