@@ -7,7 +7,9 @@ set(GWOT_SOURCES
   src/assignment_jv.cpp
   src/assignment_sap.cpp
   src/assignment_hungarian.cpp
+  src/distance.cpp
   src/emd.cpp
+  src/emd_1d.cpp
   src/network_simplex.cpp
   src/gromov_inputs.cpp
   src/gromov_loss.cpp

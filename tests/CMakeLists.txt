@@ -6,6 +6,8 @@ add_executable(gwot_tests
   test_assignment.cpp
   test_sinkhorn.cpp
   test_emd.cpp
+  test_emd_1d.cpp
+  test_distance.cpp
   test_gromov.cpp
   test_graph.cpp
   test_graph_io.cpp

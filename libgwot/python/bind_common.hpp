@@ -75,5 +75,6 @@ void bind_assignment(py::module_& m);
 void bind_emd(py::module_& m);
 void bind_gromov(py::module_& m);
 void bind_batched(py::module_& m);
+void bind_distance(py::module_& m);
 
 }  // namespace gwot_py

@@ -27,4 +27,5 @@ PYBIND11_MODULE(_gwot, m) {
   gwot_py::bind_emd(m);
   gwot_py::bind_gromov(m);
   gwot_py::bind_batched(m);
+  gwot_py::bind_distance(m);
 }

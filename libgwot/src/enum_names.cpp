@@ -6,6 +6,7 @@
 
 #include "gwot/assignment.hpp"
 #include "gwot/batched.hpp"
+#include "gwot/distance.hpp"
 #include "gwot/graph_io.hpp"
 #include "gwot/graph_matching.hpp"
 #include "gwot/graph_set.hpp"
@@ -21,6 +22,22 @@ std::string_view to_string(AssignmentAlgorithm a) noexcept {
     case AssignmentAlgorithm::JonkerVolgenant: return "jonker_volgenant";
     case AssignmentAlgorithm::ShortestAugmentingPath: return "shortest_augmenting_path";
     case AssignmentAlgorithm::Hungarian: return "hungarian";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(Metric m) noexcept {
+  switch (m) {
+    case Metric::SqEuclidean: return "sqeuclidean";
+    case Metric::Euclidean: return "euclidean";
+    case Metric::Cityblock: return "cityblock";
+    case Metric::Chebyshev: return "chebyshev";
+    case Metric::Minkowski: return "minkowski";
+    case Metric::Cosine: return "cosine";
+    case Metric::Correlation: return "correlation";
+    case Metric::Canberra: return "canberra";
+    case Metric::BrayCurtis: return "braycurtis";
+    case Metric::Hamming: return "hamming";
   }
   return "unknown";
 }

@@ -3,7 +3,9 @@
 
 #include "gwot/assignment.hpp"
 #include "gwot/batched.hpp"
+#include "gwot/distance.hpp"
 #include "gwot/emd.hpp"
+#include "gwot/emd_1d.hpp"
 #include "gwot/gromov.hpp"
 #include "gwot/graph_set.hpp"
 #include "gwot/graph.hpp"

@@ -1,0 +1,150 @@
+"""POT's helpers and 1-D solvers in gwot (unif, dist, emd_1d, emd2_1d, wasserstein_1d) against
+POT 0.8.2 and scipy on random cases, and their errors on invalid input.
+
+Tolerances: 1e-12 relative for the distances and the exact 1-D solvers (same formulas; the
+product form of the Euclidean distances, used from 48 coordinates as POT does, to 1e-9).
+"""
+import numpy as np
+import pytest
+
+import gwot
+from peers import require
+
+ot = require("ot", "python3-pot")
+distance = require("scipy.spatial.distance", "python3-scipy")
+sp = require("scipy.sparse", "python3-scipy")
+
+
+def hist(rng, n):
+    x = rng.random(n) + 0.1
+    return x / x.sum()
+
+
+# --- unif, dist ----------------------------------------------------------------------------
+
+def test_unif_as_pot():
+    for n in (1, 3, 100):
+        np.testing.assert_array_equal(gwot.unif(n), ot.unif(n))
+    assert gwot.unif(4, type_as=np.zeros(2, dtype=np.float32)).dtype == np.float32
+    for bad in (0, -2, 2.5, True):
+        with pytest.raises(ValueError, match="argument 'n'"):
+            gwot.unif(bad)
+
+
+@pytest.mark.parametrize("metric", ["sqeuclidean", "euclidean", "cityblock", "chebyshev", "minkowski",
+                                    "cosine", "correlation", "canberra", "braycurtis", "hamming"])
+@pytest.mark.parametrize("d", [1, 3, 20, 64])
+def test_dist_as_pot(metric, d):
+    rng = np.random.default_rng(d)
+    x, y = rng.normal(size=(15, d)), rng.normal(size=(11, d))
+    if metric == "hamming":  # a few equal coordinates, so that the fraction is not always 1
+        y[:, 0] = x[:11, 0]
+    if metric == "correlation" and d == 1:
+        pytest.skip("a 1-coordinate row is constant: the correlation distance is undefined")
+    got = gwot.dist(x, y, metric=metric)
+    # POT 0.8.2's dist passes w=None to SciPy 1.10's hamming, which fails: SciPy is the peer there.
+    want = distance.cdist(x, y, "hamming") if metric == "hamming" else ot.dist(x, y, metric=metric)
+    assert got.shape == (15, 11) and got.dtype == np.float64
+    tol = 1e-9 if metric in ("sqeuclidean", "euclidean") and d >= 48 else 1e-12
+    np.testing.assert_allclose(got, want, rtol=tol, atol=tol)
+
+
+def test_dist_minkowski_exponent_and_weights_as_scipy():
+    rng = np.random.default_rng(5)
+    x, y = rng.random((8, 4)), rng.random((6, 4))
+    for p in (1, 1.5, 3):
+        np.testing.assert_allclose(gwot.dist(x, y, "minkowski", p=p), ot.dist(x, y, "minkowski", p=p), rtol=1e-12)
+        w = rng.random(4)
+        np.testing.assert_allclose(gwot.dist(x, y, "minkowski", p=p, w=w),
+                                   distance.cdist(x, y, "minkowski", p=p, w=w), rtol=1e-12)
+
+
+def test_dist_defaults_dtypes_and_errors():
+    rng = np.random.default_rng(6)
+    x = rng.random((5, 3))
+    np.testing.assert_allclose(gwot.dist(x), ot.dist(x), rtol=1e-12, atol=1e-15)
+    f = gwot.dist(x.astype(np.float32), metric="cityblock")
+    assert f.dtype == np.float32
+    np.testing.assert_allclose(f, ot.dist(x, x, "cityblock"), rtol=1e-6)
+    with pytest.raises(ValueError, match="unknown metric 'jaccardish'"):
+        gwot.dist(x, x, metric="jaccardish")
+    with pytest.raises(ValueError, match="callables are not supported"):
+        gwot.dist(x, x, metric=lambda u, v: 0.0)
+    with pytest.raises(ValueError, match="argument 'x1' must be a 2-D array"):
+        gwot.dist(np.arange(3.0))
+    with pytest.raises(ValueError, match="argument 'X2' has 2 columns, X1 has 3"):
+        gwot.dist(x, rng.random((4, 2)))
+    z = x.copy()
+    z[2] = 0.0
+    with pytest.raises(ValueError, match="row 2 is zero: its cosine distance is undefined"):
+        gwot.dist(z, x, "cosine")
+    with pytest.raises(ValueError, match="used by metric 'minkowski' only"):
+        gwot.dist(x, x, "cityblock", w=np.ones(3))
+    bad = x.copy()
+    bad[1, 1] = np.nan
+    with pytest.raises(ValueError, match="argument 'X1' has a NaN entry at \\(1, 1\\)"):
+        gwot.dist(bad, x)
+
+
+# --- emd_1d, emd2_1d, wasserstein_1d ---------------------------------------------------------
+
+@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("metric,p", [("sqeuclidean", 1.0), ("euclidean", 1.0), ("cityblock", 1.0),
+                                      ("minkowski", 1.5), ("minkowski", 3.0)])
+def test_emd_1d_as_pot(seed, metric, p):
+    rng = np.random.default_rng(seed)
+    n, m = 3 + seed, 9 - seed
+    xa, xb = rng.normal(size=n), rng.normal(scale=2.0, size=m)
+    a, b = hist(rng, n), hist(rng, m)
+    G, lg = gwot.emd_1d(xa, xb, a, b, metric=metric, p=p, log=True)
+    Gp, lgp = ot.emd_1d(xa, xb, a, b, metric=metric, p=p, log=True)
+    np.testing.assert_allclose(G, Gp, rtol=1e-12, atol=1e-15)
+    assert lg["cost"] == pytest.approx(lgp["cost"], rel=1e-12)
+    assert gwot.emd2_1d(xa, xb, a, b, metric=metric, p=p) == pytest.approx(
+        ot.emd2_1d(xa, xb, a, b, metric=metric, p=p), rel=1e-12)
+    # (n, 1) columns, uniform weights, the sparse plan.
+    S = gwot.emd_1d(xa[:, None], xb[:, None], metric=metric, p=p, dense=False)
+    assert sp.issparse(S)
+    np.testing.assert_allclose(S.toarray(), ot.emd_1d(xa, xb, metric=metric, p=p), rtol=1e-12, atol=1e-15)
+    cost, lg2 = gwot.emd2_1d(xa, xb, a, b, metric=metric, p=p, log=True)
+    np.testing.assert_allclose(lg2["G"], Gp, rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("p", [1, 2, 2.5])
+def test_wasserstein_1d_as_pot(seed, p):
+    rng = np.random.default_rng(100 + seed)
+    n, m = 1 + seed, 8 - seed
+    u, v = rng.normal(size=n), rng.normal(size=m)
+    uw, vw = hist(rng, n), hist(rng, m)
+    assert gwot.wasserstein_1d(u, v, uw, vw, p=p) == pytest.approx(ot.wasserstein_1d(u, v, uw, vw, p=p), rel=1e-12)
+    assert gwot.wasserstein_1d(u, v, p=p) == pytest.approx(ot.wasserstein_1d(u, v, p=p), rel=1e-12)
+    # Batched: k columns at once, with shared and per-column weights.
+    U, V = rng.normal(size=(n, 3)), rng.normal(size=(m, 3))
+    np.testing.assert_allclose(gwot.wasserstein_1d(U, V, uw, vw, p=p), ot.wasserstein_1d(U, V, uw, vw, p=p), rtol=1e-12)
+    UW = np.stack([hist(rng, n) for _ in range(3)], axis=1)
+    VW = np.stack([hist(rng, m) for _ in range(3)], axis=1)
+    np.testing.assert_allclose(gwot.wasserstein_1d(U, V, UW, VW, p=p), ot.wasserstein_1d(U, V, UW, VW, p=p), rtol=1e-12)
+
+
+def test_one_d_dtypes_and_errors():
+    rng = np.random.default_rng(7)
+    x, y = rng.normal(size=5), rng.normal(size=4)
+    assert gwot.emd_1d(x.astype(np.float32), y.astype(np.float32)).dtype == np.float32
+    assert gwot.emd2_1d(x.astype(np.float32), y.astype(np.float32)) == pytest.approx(ot.emd2_1d(x, y), rel=1e-5)
+    with pytest.raises(ValueError, match="different total mass"):
+        gwot.emd_1d(x, y, np.ones(5), np.ones(4))
+    with pytest.raises(ValueError, match="metric 'cosine' has no meaning on the line"):
+        gwot.emd_1d(x, y, metric="cosine")
+    with pytest.raises(ValueError, match="argument 'x_a' must be a 1-D sample"):
+        gwot.emd_1d(rng.normal(size=(5, 2)), y)
+    with pytest.raises(ValueError, match="argument 'x_b' has a NaN entry at index 2"):
+        gwot.emd_1d(x, np.array([0.0, 1.0, np.nan]))
+    with pytest.raises(ValueError, match="argument 'p' must be finite and >= 1"):
+        gwot.wasserstein_1d(x, y, p=0.5)
+    with pytest.raises(ValueError, match="'u_values' is not sorted"):
+        gwot.wasserstein_1d(np.array([2.0, 1.0]), y, require_sort=False)
+    with pytest.raises(ValueError, match="must both be \\(n,\\) or both \\(n, k\\)"):
+        gwot.wasserstein_1d(x, rng.normal(size=(4, 2)))
+    with pytest.raises(ValueError, match="argument 'u_weights' has size 2 but the length of u_values is 5"):
+        gwot.wasserstein_1d(x, y, np.array([0.5, 0.5]))
