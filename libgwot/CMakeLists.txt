@@ -10,6 +10,7 @@ set(GWOT_SOURCES
   src/distance.cpp
   src/emd.cpp
   src/emd_1d.cpp
+  src/unbalanced.cpp
   src/network_simplex.cpp
   src/gromov_inputs.cpp
   src/gromov_loss.cpp

@@ -8,6 +8,7 @@ add_executable(gwot_tests
   test_emd.cpp
   test_emd_1d.cpp
   test_distance.cpp
+  test_unbalanced.cpp
   test_gromov.cpp
   test_graph.cpp
   test_graph_io.cpp

@@ -2,7 +2,7 @@
 """POT's helpers and 1-D solvers, gwot against POT side by side in one process, identical inputs.
 
 ot.dist (several metrics and dimensions), ot.emd_1d / ot.emd2_1d and ot.wasserstein_1d (one
-sample pair, and a batch of columns). Each row: the best of --reps timed calls on each side,
+sample pair, and a batch of columns), ot.sinkhorn_unbalanced (the same iterations). Each row: the best of --reps timed calls on each side,
 the largest difference of the results, and the ratio POT / gwot (> 1: gwot faster).
 
     PYTHONPATH=build/release/libgwot/python /usr/bin/python3 bench/peers/pot_names_peers.py [--markdown FILE]
@@ -64,6 +64,16 @@ def main():
     U, V = rng.standard_normal((1000, 200)), rng.standard_normal((1000, 200))
     row(lines, "wasserstein_1d batched, 1000 x 200 columns, p = 1", lambda: ot.wasserstein_1d(U, V),
         lambda: gwot.wasserstein_1d(U, V), args.reps)
+    for n in (500, 2000):
+        x, y = rng.standard_normal((n, 2)), rng.standard_normal((n, 2))
+        M = ot.dist(x, y)
+        M /= M.max()
+        a, b = ot.unif(n), 2.0 * ot.unif(n)
+        # The same 100 iterations on both sides (stopThr = 0), so the ratio is per iteration.
+        row(lines, f"sinkhorn_unbalanced n = m = {n:,}, reg 0.05, reg_m 1, 100 iterations",
+            lambda: ot.sinkhorn_unbalanced(a, b, M, 0.05, 1.0, numItermax=100, stopThr=0),
+            lambda: gwot.sinkhorn_unbalanced(a, b, M, 0.05, 1.0, numItermax=100, stopThr=0, warn=False),
+            args.reps)
     peer_report.emit(lines, args.markdown)
 
 

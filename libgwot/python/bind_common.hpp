@@ -76,5 +76,6 @@ void bind_emd(py::module_& m);
 void bind_gromov(py::module_& m);
 void bind_batched(py::module_& m);
 void bind_distance(py::module_& m);
+void bind_unbalanced(py::module_& m);
 
 }  // namespace gwot_py

@@ -1,8 +1,10 @@
-"""POT's helpers and 1-D solvers in gwot (unif, dist, emd_1d, emd2_1d, wasserstein_1d) against
+"""POT's helpers, 1-D and unbalanced solvers in gwot (unif, dist, emd_1d, emd2_1d, wasserstein_1d,
+sinkhorn_unbalanced, sinkhorn_unbalanced2) against
 POT 0.8.2 and scipy on random cases, and their errors on invalid input.
 
 Tolerances: 1e-12 relative for the distances and the exact 1-D solvers (same formulas; the
-product form of the Euclidean distances, used from 48 coordinates as POT does, to 1e-9).
+product form of the Euclidean distances, used from 48 coordinates as POT does, to 1e-9); 1e-7
+for the unbalanced Sinkhorn (the same iterations).
 """
 import numpy as np
 import pytest
@@ -148,3 +150,48 @@ def test_one_d_dtypes_and_errors():
         gwot.wasserstein_1d(x, rng.normal(size=(4, 2)))
     with pytest.raises(ValueError, match="argument 'u_weights' has size 2 but the length of u_values is 5"):
         gwot.wasserstein_1d(x, y, np.array([0.5, 0.5]))
+
+
+# --- sinkhorn_unbalanced, sinkhorn_unbalanced2 ------------------------------------------------
+
+@pytest.mark.parametrize("seed,n,m,reg,reg_m", [(0, 20, 30, 0.1, 1.0), (1, 40, 25, 0.05, 0.5),
+                                                (2, 7, 7, 1.0, 10.0), (3, 30, 30, 0.5, 0.1)])
+def test_sinkhorn_unbalanced_as_pot(seed, n, m, reg, reg_m):
+    rng = np.random.default_rng(seed)
+    x, y = rng.random((n, 2)), rng.random((m, 2))
+    M = ot.dist(x, y)
+    a, b = hist(rng, n), 2.0 * hist(rng, m)  # different totals
+    G, lg = gwot.sinkhorn_unbalanced(a, b, M, reg, reg_m, stopThr=1e-9, log=True)
+    Gp, lgp = ot.sinkhorn_unbalanced(a, b, M, reg, reg_m, stopThr=1e-9, log=True)
+    assert lg["niter"] == len(lgp["err"])  # the same iterations
+    np.testing.assert_allclose(G, Gp, rtol=1e-7, atol=1e-12)
+    np.testing.assert_allclose(lg["logu"], lgp["logu"], rtol=1e-7, atol=1e-9)
+    assert gwot.sinkhorn_unbalanced2(a, b, M, reg, reg_m, stopThr=1e-9) == pytest.approx(
+        ot.sinkhorn_unbalanced2(a, b, M, reg, reg_m, stopThr=1e-9), rel=1e-7)
+    # Several target histograms at once, and the uniform defaults.
+    B = np.stack([hist(rng, m), hist(rng, m)], axis=1)
+    # (POT solves the columns together, with one stopping rule for all: run both to convergence.)
+    np.testing.assert_allclose(gwot.sinkhorn_unbalanced2(a, B, M, reg, reg_m, numItermax=100000, stopThr=1e-13),
+                               ot.sinkhorn_unbalanced2(a, B, M, reg, reg_m, numItermax=100000, stopThr=1e-13),
+                               rtol=1e-9)
+    np.testing.assert_allclose(gwot.sinkhorn_unbalanced(None, None, M, reg, reg_m),
+                               ot.sinkhorn_unbalanced(np.full(n, 1 / n), np.full(m, 1 / m), M, reg, reg_m),
+                               rtol=1e-7, atol=1e-12)
+
+
+def test_sinkhorn_unbalanced_failures_and_errors():
+    M = np.array([[0.0, 1000.0], [1000.0, 1000.0]])
+    with pytest.warns(UserWarning, match="numerical failure at iteration 0"):
+        G, lg = gwot.sinkhorn_unbalanced([0.5, 0.5], [0.9, 0.1], M, 1.0, 1.0, log=True)
+    assert lg["status"] == "numerical_failure" and np.isfinite(G).all()
+    rng = np.random.default_rng(3)
+    M = rng.random((4, 3))
+    with pytest.warns(UserWarning, match="max_iter reached"):
+        gwot.sinkhorn_unbalanced(None, None, M, 0.01, 1.0, numItermax=2, stopThr=0)
+    with pytest.raises(ValueError, match="'sinkhorn_stabilized' is not supported"):
+        gwot.sinkhorn_unbalanced(None, None, M, 0.1, 1.0, method="sinkhorn_stabilized")
+    with pytest.raises(ValueError, match="argument 'reg_m' must be finite and > 0"):
+        gwot.sinkhorn_unbalanced(None, None, M, 0.1, 0.0)
+    with pytest.raises(ValueError, match="argument 'a' has size 3 but the number of rows of M is 4"):
+        gwot.sinkhorn_unbalanced(np.ones(3), None, M, 0.1, 1.0)
+    assert gwot.sinkhorn_unbalanced(None, None, M.astype(np.float32), 0.1, 1.0).dtype == np.float32

@@ -13,4 +13,5 @@
 #include "gwot/sinkhorn.hpp"
 #include "gwot/status.hpp"
 #include "gwot/types.hpp"
+#include "gwot/unbalanced.hpp"
 #include "gwot/version.hpp"

@@ -1,0 +1,190 @@
+// sinkhorn_unbalanced (unbalanced.hpp): the generalised Sinkhorn scaling with POT's start,
+// stopping rule and numerical-failure rule.
+#include "gwot/unbalanced.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "option_rules.hpp"
+#include "validate.hpp"
+
+namespace gwot {
+
+bool UnbalancedOptions::is_valid(std::string* why) const {
+  return detail::option_at_least(why, "max_iter", max_iter, 1) &&
+         detail::option_finite_nonnegative(why, "tol", tol) &&
+         detail::option_at_least(why, "num_threads", num_threads, 0, "0 = OpenMP's default") &&
+         detail::option_at_least(why, "parallel_min_entries", parallel_min_entries, 0);
+}
+
+void UnbalancedOptions::validate() const { detail::validate_options("UnbalancedOptions", *this); }
+
+namespace {
+
+/// out = K x, the rows split evenly between the threads, each block by Eigen's vectorised
+/// matrix-vector product (K row-major: every row a contiguous dot product).
+template <class S>
+void rows_times(const Matrix<S>& K, const Vector<S>& x, Vector<S>& out, int threads) {
+  const Index n = K.rows();
+#pragma omp parallel num_threads(threads)
+  {
+    const Index t = omp_get_thread_num(), T = omp_get_num_threads();
+    const Index r0 = n * t / T, r1 = n * (t + 1) / T;
+    if (r1 > r0) out.segment(r0, r1 - r0).noalias() = K.middleRows(r0, r1 - r0) * x;
+  }
+}
+
+/// out = K^T x without a transposed copy of K: each thread adds x_i K(i, :) over its rows
+/// into its own row vector (contiguous, vectorised), and the threads' sums are added.
+template <class S>
+void columns_times(const Matrix<S>& K, const Vector<S>& x, Vector<S>& out, int threads,
+                   Matrix<S>& partial) {
+  const Index n = K.rows(), m = K.cols();
+  partial.setZero(threads, m);
+#pragma omp parallel num_threads(threads)
+  {
+    const Index t = omp_get_thread_num(), T = omp_get_num_threads();
+    auto acc = partial.row(t);
+    for (Index i = n * t / T; i < n * (t + 1) / T; ++i) acc.noalias() += x[i] * K.row(i);
+  }
+  out = partial.colwise().sum().transpose();
+}
+
+template <class S>
+double relative_change(const Vector<S>& now, const Vector<S>& before) {
+  const double scale = std::max({double(now.cwiseAbs().maxCoeff()), double(before.cwiseAbs().maxCoeff()), 1.0});
+  return double((now - before).cwiseAbs().maxCoeff()) / scale;
+}
+
+template <class S>
+bool all_finite(const Vector<S>& x) {
+  return x.allFinite();
+}
+
+/// Generalised KL(x | y) = sum x log(x / y) - x + y, with 0 log 0 = 0.
+double kl(const Vector<double>& x, const Vector<double>& y) {
+  double s = 0;
+  for (Index i = 0; i < x.size(); ++i) {
+    if (x[i] > 0) s += x[i] * std::log(x[i] / y[i]);
+    s += y[i] - x[i];
+  }
+  return s;
+}
+
+template <class S>
+UnbalancedResult<S> solve(VectorCRef<S> a_in, VectorCRef<S> b_in, MatrixCRef<S> M, double reg, double reg_m,
+                          const UnbalancedOptions& o) {
+  const char* fn = "sinkhorn_unbalanced";
+  o.validate();
+  const Index n = M.rows(), m = M.cols();
+  if (n == 0 || m == 0)
+    detail::throw_invalid_arg(fn, "M", "is empty (" + std::to_string(n) + " x " + std::to_string(m) + ")");
+  if (!(reg > 0 && std::isfinite(reg))) detail::throw_invalid_arg(fn, "reg", "must be finite and > 0");
+  if (!(reg_m > 0 && std::isfinite(reg_m)))
+    detail::throw_invalid_arg(fn, "reg_m", "must be finite and > 0 (for exact marginals use sinkhorn)");
+  detail::require_finite(fn, "M", M);
+  // Given weights, checked; or uniform (1/size), as POT.
+  const auto weights = [&](VectorCRef<S> w, const char* name, Index size, const char* what) -> Vector<S> {
+    if (w.size() == 0) return Vector<S>::Constant(size, S(1.0 / double(size)));
+    detail::require_size(fn, name, w.size(), size, what);
+    detail::require_histogram(fn, name, w);
+    return w;
+  };
+  const Vector<S> a = weights(a_in, "a", n, "the number of rows of M");
+  const Vector<S> b = weights(b_in, "b", m, "the number of columns of M");
+  const int threads = n * m >= o.parallel_min_entries ? (o.num_threads > 0 ? o.num_threads : omp_get_max_threads()) : 1;
+
+  // K = exp(-M / reg) by Eigen's vectorised exp, a block of rows per thread.
+  Matrix<S> K(n, m);
+  const S minus_inv_reg = S(-1.0 / reg);
+#pragma omp parallel num_threads(threads)
+  {
+    const Index t = omp_get_thread_num(), T = omp_get_num_threads();
+    const Index r0 = n * t / T, r1 = n * (t + 1) / T;
+    if (r1 > r0) K.middleRows(r0, r1 - r0) = (M.middleRows(r0, r1 - r0).array() * minus_inv_reg).exp().matrix();
+  }
+  const double phi = reg_m / (reg_m + reg);
+
+  UnbalancedResult<S> r;
+  Vector<S> u = Vector<S>::Constant(n, S(1.0 / double(n))), v = Vector<S>::Constant(m, S(1.0 / double(m)));
+  Vector<S> Kv(n), Ktu(m), u_prev, v_prev;
+  Matrix<S> partial;
+  r.status = Status::MaxIterations;
+  for (int it = 0; it < o.max_iter; ++it) {
+    u_prev = u;
+    v_prev = v;
+    rows_times(K, v, Kv, threads);
+    for (Index i = 0; i < n; ++i) u[i] = S(std::pow(double(a[i]) / double(Kv[i]), phi));
+    columns_times(K, u, Ktu, threads, partial);
+    for (Index j = 0; j < m; ++j) v[j] = S(std::pow(double(b[j]) / double(Ktu[j]), phi));
+    r.iterations = it + 1;
+    if ((Ktu.array() == S(0)).any() || !all_finite(u) || !all_finite(v)) {
+      u = u_prev;
+      v = v_prev;
+      r.status = Status::NumericalFailure;
+      r.message = "numerical failure at iteration " + std::to_string(it) +
+                  " (a zero in K^T u or a non-finite scaling: reg is too small for exp(-M / reg)); "
+                  "the previous iterate is returned";
+      break;
+    }
+    r.error = 0.5 * (relative_change(u, u_prev) + relative_change(v, v_prev));
+    if (r.error < o.tol) {
+      r.status = Status::Converged;
+      r.message = "converged";
+      break;
+    }
+  }
+  if (r.status == Status::MaxIterations)
+    r.message = "max_iter reached before err < tol (err " + std::to_string(r.error) + ")";
+
+  // T = diag(u) K diag(v) in one parallel pass: its rows, columns (per thread) and <T, M>.
+  // Where T > 0, log T = log u_i - M_ij / reg + log v_j, so the entropy needs no log per entry.
+  Vector<double> rows(n);
+  Matrix<double> cols_partial = Matrix<double>::Zero(threads, m);
+  double cost = 0;
+  if (o.compute_plan) r.plan.resize(n, m);
+  const Vector<double> vd = v.template cast<double>();
+#pragma omp parallel num_threads(threads) reduction(+ : cost)
+  {
+    const Index t = omp_get_thread_num(), T = omp_get_num_threads();
+    auto cols_t = cols_partial.row(t);
+    Eigen::Array<double, 1, Eigen::Dynamic> row(m);
+    for (Index i = n * t / T; i < n * (t + 1) / T; ++i) {
+      row = double(u[i]) * K.row(i).template cast<double>().array() * vd.transpose().array();
+      if (o.compute_plan) r.plan.row(i) = row.template cast<S>().matrix();
+      rows[i] = row.sum();
+      cols_t += row.matrix();
+      cost += (row * M.row(i).template cast<double>().array()).sum();
+    }
+  }
+  const Vector<double> cols = cols_partial.colwise().sum().transpose();
+  const auto sum_x_log = [](const Vector<double>& mass, const Vector<S>& scaling) {
+    double s_ = 0;
+    for (Index k = 0; k < mass.size(); ++k)
+      if (mass[k] > 0) s_ += mass[k] * std::log(double(scaling[k]));
+    return s_;
+  };
+  r.transport_cost = cost;
+  r.mass = rows.sum();
+  const double entropy = sum_x_log(rows, u) + sum_x_log(cols, v) - cost / reg - r.mass;  // sum T (log T - 1)
+  r.objective = cost + reg * entropy + reg_m * (kl(rows, a.template cast<double>()) + kl(cols, b.template cast<double>()));
+  r.log_u = (u.template cast<double>().array() + 1e-300).log().template cast<S>().matrix();
+  r.log_v = (v.template cast<double>().array() + 1e-300).log().template cast<S>().matrix();
+  return r;
+}
+
+}  // namespace
+
+UnbalancedResult<double> sinkhorn_unbalanced(VectorCRef<double> a, VectorCRef<double> b, MatrixCRef<double> M,
+                                             double reg, double reg_m, const UnbalancedOptions& options) {
+  return solve<double>(a, b, M, reg, reg_m, options);
+}
+
+UnbalancedResult<float> sinkhorn_unbalanced(VectorCRef<float> a, VectorCRef<float> b, MatrixCRef<float> M,
+                                            double reg, double reg_m, const UnbalancedOptions& options) {
+  return solve<float>(a, b, M, reg, reg_m, options);
+}
+
+}  // namespace gwot
