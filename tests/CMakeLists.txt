@@ -41,6 +41,13 @@ function(gwot_add_python_bindings_test)
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(python_bindings PROPERTIES
       ENVIRONMENT "PYTHONPATH=${_gwot_py_path};PYTHONDONTWRITEBYTECODE=1" TIMEOUT 300)
+    # The package as users install it: a wheel into a fresh venv, tests/python against it
+    # (tests/python_package.sh; needs python3-build and python3-venv, else skipped, or under
+    # CI=true failed).
+    add_test(NAME python_package
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/python_package.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${_gwot_py_exe})
+    set_tests_properties(python_package PROPERTIES
+      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1" TIMEOUT 600 SKIP_REGULAR_EXPRESSION "python_package: SKIP")
   endif()
 endfunction()
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL gwot_add_python_bindings_test)
