@@ -52,6 +52,10 @@ function(gwot_add_python_bindings_test)
 endfunction()
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL gwot_add_python_bindings_test)
 
+# The Doxygen API reference of the public headers, warning-free (tests/api_docs.sh).
+add_test(NAME api_docs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/api_docs.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/api_docs)
+set_tests_properties(api_docs PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "api_docs: SKIP")
+
 # The result tables of docs/results.md recomputed from the committed CSV / JSON under
 # docs/results/ (tests/docs: pytest, stdlib and numpy; needs nothing built). Run by the Python
 # module's interpreter when the module is configured, else /usr/bin/python3; deferred like

@@ -38,8 +38,10 @@
 
 namespace gwot {
 
+/// The algorithms of linear_sum_assignment (see the header comment).
 enum class AssignmentAlgorithm { Auto, JonkerVolgenant, ShortestAugmentingPath, Hungarian };
 
+/// Options of linear_sum_assignment (defaults: scipy's).
 struct AssignmentOptions {
   /// Maximise the total instead of minimising it (scipy's maximize=True).
   bool maximize = false;
@@ -52,6 +54,7 @@ struct AssignmentOptions {
   void validate() const;
 };
 
+/// What linear_sum_assignment returns: the matching, its cost, the duals and a status.
 struct AssignmentResult {
   /// Status::Optimal or Status::Infeasible.
   Status status = Status::Infeasible;
@@ -67,10 +70,12 @@ struct AssignmentResult {
   /// Dual potentials: u (rows) and v (columns) with u_i + v_j <= C_ij for every allowed pair
   /// and equality on matched pairs (for maximize: u_i + v_j >= C_ij); the potentials of the
   /// side with more elements are 0 on its unmatched elements and sum(u) + sum(v) == cost.
-  Vector<double> u, v;
+  Vector<double> u;  ///< row potentials
+  Vector<double> v;  ///< column potentials
   /// Human-readable summary, e.g. "optimal: 1000 x 1000, cost 1.6" or why it is infeasible.
-  std::string message;
+  std::string message;  ///< human-readable summary of the run
 
+  /// True for Status::Optimal.
   bool optimal() const noexcept { return status == Status::Optimal; }
   /// scipy's (row_ind, col_ind) convention: the matched pairs with rows in increasing order.
   std::vector<std::pair<Index, Index>> pairs() const;
@@ -79,11 +84,13 @@ struct AssignmentResult {
 /// Solves the linear sum assignment problem for a dense cost matrix (see the header comment).
 /// Throws gwot::invalid_argument for NaN or wrong-signed infinite entries or invalid options.
 AssignmentResult linear_sum_assignment(MatrixCRef<double> cost, const AssignmentOptions& options = {});
+/// \overload
 AssignmentResult linear_sum_assignment(MatrixCRef<float> cost, const AssignmentOptions& options = {});
 
 /// The Kuhn-Munkres (Hungarian) solver: linear_sum_assignment with
 /// algorithm = AssignmentAlgorithm::Hungarian.
 AssignmentResult hungarian(MatrixCRef<double> cost, bool maximize = false);
+/// \overload
 AssignmentResult hungarian(MatrixCRef<float> cost, bool maximize = false);
 
 /// "auto", "jonker_volgenant", "shortest_augmenting_path", "hungarian".

@@ -43,25 +43,33 @@ namespace gwot {
 /// the other (a [count, n, n] C-contiguous array). Does not own the data.
 template <class Scalar>
 struct GraphBatch {
-  const Scalar* data = nullptr;
-  Index count = 0;
-  Index n = 0;
+  const Scalar* data = nullptr;  ///< the first entry of the first matrix
+  Index count = 0;               ///< number of matrices
+  Index n = 0;                   ///< size of each (n x n)
+  /// The k-th matrix, row-major.
   const Scalar* graph(Index k) const { return data + k * n * n; }
 };
 
+/// GW iterations of the batched solvers: proximal point (the reference's) or entropic.
 enum class BatchedSolver { Proximal, Entropic };
+/// When the batched solvers stop: each problem on its own, or the batch together.
 enum class BatchedStopping { PerProblem, BatchWide };
+/// Numerics of the batched solvers: Safe (log-domain fallback) or Reference (the reference code's guards).
 enum class BatchedNumerics { Safe, Reference };
 
+/// Options of the batched GW solvers (defaults: the SPD reference parameters).
 struct BatchedGWOptions {
+  /// Proximal point (the reference's, default) or entropic GW iterations.
   BatchedSolver solver = BatchedSolver::Proximal;
   /// Regularisation weight, GWL / SPD convention (the reference's hard-coded 0.1).
   double beta = 0.1;
-  int outer_iter = 100;
-  int inner_iter = 50;
+  int outer_iter = 100;  ///< outer (proximal / entropic) iterations at most
+  int inner_iter = 50;   ///< Sinkhorn iterations per outer iteration at most
   double outer_tol = 1e-3;  ///< relative L1 change of the plan
   double inner_tol = 1e-3;  ///< relative L1 change of the dual a
+  /// Each problem stops on its own (PerProblem) or the batch stops together (BatchWide).
   BatchedStopping stopping = BatchedStopping::PerProblem;
+  /// Safe (log-domain fallback) or Reference (the reference code's guards, docs/batched-gw.md).
   BatchedNumerics numerics = BatchedNumerics::Safe;
   /// Report GW(T) of the returned plan computed with its own marginals (exact for any plan).
   /// When false, the reference's formula sum L(T) (.) T with uniform p, q is used (the two
@@ -69,12 +77,15 @@ struct BatchedGWOptions {
   bool exact_value = true;
   /// OpenMP threads (0 = OpenMP default); batches below parallel_min_problems use one.
   int num_threads = 0;
-  Index parallel_min_problems = 512;
+  Index parallel_min_problems = 512;  ///< smaller batches run on one thread
 
+  /// True when the options are usable; otherwise false with the reason in *why.
   bool is_valid(std::string* why = nullptr) const;
+  /// Throws gwot::invalid_argument naming the invalid option.
   void validate() const;
 };
 
+/// What the batched GW solvers return: one value per problem, and counts.
 template <class Scalar>
 struct BatchedGWResult {
   /// values(i) for the i-th problem (all-pairs: row-major sources x targets).
@@ -84,7 +95,7 @@ struct BatchedGWResult {
   Index converged = 0;            ///< problems that met the outer tolerance
   Index log_domain_fallbacks = 0; ///< problems re-solved in the log domain (Safe)
   double flops = 0;               ///< floating-point operations executed (SIMD lanes included)
-  std::string message;
+  std::string message;  ///< human-readable summary of the run
 };
 
 /// GW between every source and every target graph: values has sources.count * targets.count
@@ -92,6 +103,7 @@ struct BatchedGWResult {
 BatchedGWResult<double> batched_gw_all_pairs(const GraphBatch<double>& sources,
                                              const GraphBatch<double>& targets,
                                              const BatchedGWOptions& options = {});
+/// \overload
 BatchedGWResult<float> batched_gw_all_pairs(const GraphBatch<float>& sources,
                                             const GraphBatch<float>& targets,
                                             const BatchedGWOptions& options = {});
@@ -100,13 +112,16 @@ BatchedGWResult<float> batched_gw_all_pairs(const GraphBatch<float>& sources,
 BatchedGWResult<double> batched_gw(const GraphBatch<double>& sources, const GraphBatch<double>& targets,
                                    const std::vector<std::pair<Index, Index>>& pairs,
                                    const BatchedGWOptions& options = {});
+/// \overload
 BatchedGWResult<float> batched_gw(const GraphBatch<float>& sources, const GraphBatch<float>& targets,
                                   const std::vector<std::pair<Index, Index>>& pairs,
                                   const BatchedGWOptions& options = {});
 
 /// "proximal" / "entropic", "per_problem" / "batch_wide", "safe" / "reference".
 std::string_view to_string(BatchedSolver s) noexcept;
+/// The lower-case name of the value (as the Python module and spd_app spell it).
 std::string_view to_string(BatchedStopping s) noexcept;
+/// The lower-case name of the value (as the Python module and spd_app spell it).
 std::string_view to_string(BatchedNumerics n) noexcept;
 
 }  // namespace gwot

@@ -36,15 +36,18 @@ std::string_view to_string(Metric m) noexcept;
 /// known ones otherwise.
 Metric metric_from_string(std::string_view name);
 
+/// Options of pairwise_distances: the metric and its parameters.
 struct DistanceOptions {
-  Metric metric = Metric::SqEuclidean;
+  Metric metric = Metric::SqEuclidean;  ///< which distance (POT's default: squared Euclidean)
   /// Minkowski's exponent (SciPy's p, POT's default 2); finite and > 0.
   double p = 2.0;
   /// Minkowski's coordinate weights (SciPy's w): empty, or d finite non-negative entries.
   /// Only Minkowski takes weights.
   Vector<double> w;
 
+  /// True when the options are usable; otherwise false with the reason in *why.
   bool is_valid(std::string* why = nullptr) const;
+  /// Throws gwot::invalid_argument naming the invalid option.
   void validate() const;
 };
 
@@ -53,6 +56,7 @@ struct DistanceOptions {
 /// options, and for a row on which the metric is undefined (naming it).
 Matrix<double> pairwise_distances(MatrixCRef<double> X1, MatrixCRef<double> X2,
                                   const DistanceOptions& options = {});
+/// \overload
 Matrix<float> pairwise_distances(MatrixCRef<float> X1, MatrixCRef<float> X2,
                                  const DistanceOptions& options = {});
 

@@ -23,6 +23,7 @@
 
 namespace gwot {
 
+/// Options of emd and EmdSolver (defaults: POT's ot.emd).
 struct EmdOptions {
   /// Maximum number of simplex pivots (POT numItermax = 100000 by default; 0 = no limit).
   Index max_iter = 100000;
@@ -35,17 +36,21 @@ struct EmdOptions {
   /// Fill the dense n x m plan in the result (the sparse flow is always returned).
   bool dense_plan = true;
 
+  /// True when the options are usable; otherwise false with the reason in *why.
   bool is_valid(std::string* why = nullptr) const;
+  /// Throws gwot::invalid_argument naming the invalid option.
   void validate() const;
 };
 
 /// One non-zero entry of a transport plan.
 template <class Scalar>
 struct FlowEntry {
-  Index i, j;
-  Scalar mass;
+  Index i;      ///< row (source point)
+  Index j;      ///< column (target point)
+  Scalar mass;  ///< mass moved from i to j
 };
 
+/// What emd and EmdSolver::solve return: plan, flow, duals, cost and a status.
 template <class Scalar>
 struct EmdResult {
   /// Optimal; MaxIterations (the plan is feasible but not proven optimal); Infeasible is not
@@ -54,10 +59,12 @@ struct EmdResult {
   Index iterations = 0;              ///< simplex pivots
   Matrix<Scalar> plan;               ///< n x m (empty when options.dense_plan is false)
   std::vector<FlowEntry<Scalar>> flow;  ///< the non-zero entries of the plan (<= n + m - 1)
-  Vector<Scalar> u, v;               ///< duals: u_i + v_j <= M_ij, equality where T_ij > 0
+  Vector<Scalar> u;                  ///< row duals: u_i + v_j <= M_ij, equality where T_ij > 0
+  Vector<Scalar> v;                  ///< column duals
   double cost = 0.0;                 ///< <T, M>
-  std::string message;
+  std::string message;  ///< human-readable summary of the run
 
+  /// True for Status::Optimal.
   bool optimal() const noexcept { return status == Status::Optimal; }
 };
 
@@ -65,6 +72,7 @@ struct EmdResult {
 /// M: n x m, finite. Throws gwot::invalid_argument for invalid input or options.
 EmdResult<double> emd(VectorCRef<double> a, VectorCRef<double> b, MatrixCRef<double> M,
                       const EmdOptions& options = {});
+/// \overload
 EmdResult<float> emd(VectorCRef<float> a, VectorCRef<float> b, MatrixCRef<float> M,
                      const EmdOptions& options = {});
 
@@ -73,10 +81,11 @@ EmdResult<float> emd(VectorCRef<float> a, VectorCRef<float> b, MatrixCRef<float>
 template <class Scalar>
 class EmdSolver {
  public:
+  /// A solver for the histograms a (n) and b (m), checked as emd checks them.
   EmdSolver(VectorCRef<Scalar> a, VectorCRef<Scalar> b, const EmdOptions& options = {});
   ~EmdSolver();
-  EmdSolver(EmdSolver&&) noexcept;
-  EmdSolver& operator=(EmdSolver&&) noexcept;
+  EmdSolver(EmdSolver&&) noexcept;             ///< moves the solver and its basis
+  EmdSolver& operator=(EmdSolver&&) noexcept;  ///< moves the solver and its basis
   EmdSolver(const EmdSolver&) = delete;
   EmdSolver& operator=(const EmdSolver&) = delete;
 

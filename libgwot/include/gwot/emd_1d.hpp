@@ -21,6 +21,7 @@
 
 namespace gwot {
 
+/// Options of emd_1d and emd2_1d.
 struct Emd1dOptions {
   /// The ground cost c(x, y) of two points: SqEuclidean (x - y)^2 (POT's default); Euclidean,
   /// Cityblock and Chebyshev |x - y|; Minkowski |x - y|^p (POT's choice: the p-th power, so the
@@ -33,17 +34,20 @@ struct Emd1dOptions {
   /// Fill the dense n x m plan in the result (the sparse flow is always returned).
   bool dense_plan = true;
 
+  /// True when the options are usable; otherwise false with the reason in *why.
   bool is_valid(std::string* why = nullptr) const;
+  /// Throws gwot::invalid_argument naming the invalid option.
   void validate() const;
 };
 
+/// What emd_1d returns: the coupling (plan and flow) and its cost.
 template <class Scalar>
 struct Emd1dResult {
   Status status = Status::Optimal;     ///< always Optimal: the coupling is exact
   Matrix<Scalar> plan;                 ///< n x m (empty when options.dense_plan is false)
   std::vector<FlowEntry<Scalar>> flow;  ///< the non-zero entries, indices into x_a and x_b
   double cost = 0.0;                   ///< sum of mass * c(x_a[i], x_b[j]) over the flow
-  std::string message;
+  std::string message;  ///< human-readable summary of the run
 };
 
 /// Exact OT between sum_i a_i delta(x_a[i]) and sum_j b_j delta(x_b[j]). a, b: non-negative,
@@ -51,6 +55,7 @@ struct Emd1dResult {
 /// Throws gwot::invalid_argument for invalid input or options.
 Emd1dResult<double> emd_1d(VectorCRef<double> x_a, VectorCRef<double> x_b, VectorCRef<double> a,
                            VectorCRef<double> b, const Emd1dOptions& options = {});
+/// \overload
 Emd1dResult<float> emd_1d(VectorCRef<float> x_a, VectorCRef<float> x_b, VectorCRef<float> a,
                           VectorCRef<float> b, const Emd1dOptions& options = {});
 
@@ -58,6 +63,7 @@ Emd1dResult<float> emd_1d(VectorCRef<float> x_a, VectorCRef<float> x_b, VectorCR
 /// no flow. Same arguments and checks as emd_1d (options.dense_plan is ignored).
 double emd2_1d(VectorCRef<double> x_a, VectorCRef<double> x_b, VectorCRef<double> a,
                VectorCRef<double> b, const Emd1dOptions& options = {});
+/// \overload
 double emd2_1d(VectorCRef<float> x_a, VectorCRef<float> x_b, VectorCRef<float> a,
                VectorCRef<float> b, const Emd1dOptions& options = {});
 
@@ -69,6 +75,7 @@ double emd2_1d(VectorCRef<float> x_a, VectorCRef<float> x_b, VectorCRef<float> a
 double wasserstein_1d(VectorCRef<double> u_values, VectorCRef<double> v_values,
                       VectorCRef<double> u_weights, VectorCRef<double> v_weights, double p = 1.0,
                       bool require_sort = true, double mass_tol = 1e-6);
+/// \overload
 double wasserstein_1d(VectorCRef<float> u_values, VectorCRef<float> v_values,
                       VectorCRef<float> u_weights, VectorCRef<float> v_weights, double p = 1.0,
                       bool require_sort = true, double mass_tol = 1e-6);

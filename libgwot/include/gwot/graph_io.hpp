@@ -23,8 +23,10 @@ namespace gwot {
 template <class Scalar = double>
 SparseMatrix<Scalar> read_matrix_market(const std::string& path);
 
+/// The field of a Matrix Market file (real, integer or pattern).
 enum class MatrixMarketField { Real, Integer, Pattern };
 
+/// Options of write_matrix_market.
 struct MatrixMarketWriteOptions {
   /// Real: values written with enough digits to read back exactly; Integer: values must be
   /// integers; Pattern: only the positions of the stored entries.

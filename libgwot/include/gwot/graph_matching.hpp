@@ -44,11 +44,13 @@
 
 namespace gwot {
 
+/// How match_graphs turns its plan into a correspondence.
 enum class MatchingRounding {
   Assignment,  ///< optimal assignment maximising the sum of matched plan entries (default)
   Greedy,      ///< S-GWL's node_pair_assignment (greedy by T_st / p_s, G2's nodes in order)
 };
 
+/// The scalar type match_graphs computes in.
 enum class MatchingPrecision { Double, Float };
 
 /// Options of match_graphs. The defaults are the ones tuned on the yeast PPI benchmark
@@ -65,8 +67,8 @@ struct GraphMatchingOptions {
   /// Node weights p, q and their parameters (see node_weights()). Uniform matched more
   /// nodes on the PPI benchmark than S-GWL's degree-proportional weights.
   NodeWeighting node_weights = NodeWeighting::Uniform;
-  double degree_power = 1.0;
-  double degree_offset = 1.0;
+  double degree_power = 1.0;   ///< exponent of the degree (Degree weights)
+  double degree_offset = 1.0;  ///< added to the degree (Degree weights)
 
   /// Proximal weight of the final stage, in GWL's convention (see the header comment).
   double beta = 0.0025;
@@ -74,10 +76,10 @@ struct GraphMatchingOptions {
   /// annealing_stages stages whose beta decreases geometrically from beta_start to beta,
   /// each stage warm-started from the previous plan. beta_start = 0 means one stage at beta.
   double beta_start = 0.0;
-  int annealing_stages = 1;
+  int annealing_stages = 1;  ///< see beta_start
   /// Outer (proximal) iterations in all, and Sinkhorn sweeps per outer iteration.
   int outer_iterations = 200;
-  int inner_iterations = 2;
+  int inner_iterations = 2;  ///< see outer_iterations
   /// Stop early when ||T - T_prev||_1 / ||T_prev||_1 < relative_tol (GWL's iter_bound;
   /// 0 = never, run all outer iterations).
   double relative_tol = 0.0;
@@ -88,8 +90,9 @@ struct GraphMatchingOptions {
   /// Optional user prior cost (n1 x n2, finite; empty = none): P += prior_cost_weight *
   /// prior_cost.
   Matrix<double> prior_cost;
-  double prior_cost_weight = 1.0;
+  double prior_cost_weight = 1.0;  ///< see prior_cost
 
+  /// How the plan becomes a correspondence (an optimal assignment by default).
   MatchingRounding rounding = MatchingRounding::Assignment;
   /// Local search after the rounding (not part of GWL / S-GWL; 0 = off): up to this many
   /// sweeps of pairwise swaps of the correspondence, each swap taken only when it increases
@@ -102,6 +105,7 @@ struct GraphMatchingOptions {
   /// Return the transport plan in the result (n1 x n2 doubles).
   bool keep_plan = false;
 
+  /// True when the options are usable; otherwise false with the reason in *why.
   bool is_valid(std::string* why = nullptr) const;
   void validate() const;  ///< throws gwot::invalid_argument naming the option
 };
@@ -110,6 +114,7 @@ struct GraphMatchingOptions {
 /// node prior 1e3, degree-proportional weights (offset 0), greedy rounding.
 GraphMatchingOptions gwl_reference_options();
 
+/// What match_graphs returns: the matching, the plan it was rounded from, timings and a status.
 struct GraphMatchingResult {
   /// Status of the GW iterations: Converged (relative_tol met), MaxIterations (all outer
   /// iterations run: the normal outcome when relative_tol = 0), NumericalFailure (the plan
@@ -120,21 +125,22 @@ struct GraphMatchingResult {
   std::vector<Index> correspondence;
   /// Outer iterations run (all stages) and Sinkhorn sweeps in all.
   int iterations = 0;
-  long long inner_iterations = 0;
+  long long inner_iterations = 0;  ///< see iterations
   /// GW(T) of the final plan (square loss, on the symmetrised graphs and weights p, q), and
   /// the objective minimised, GW(T) + 2 <P, T> (equal to GW(T) without a prior).
   double gw_value = 0.0;
-  double objective = 0.0;
+  double objective = 0.0;  ///< see gw_value
   /// The plan (only with keep_plan) and the node weights used.
   Matrix<double> plan;
-  Vector<double> p, q;
+  Vector<double> p;  ///< node weights of G1
+  Vector<double> q;  ///< node weights of G2
   /// Wall-clock seconds: all of match_graphs, the GW iterations, the rounding.
   double seconds = 0.0;
-  double seconds_gw = 0.0;
-  double seconds_rounding = 0.0;
+  double seconds_gw = 0.0;        ///< see seconds
+  double seconds_rounding = 0.0;  ///< see seconds
   /// Swaps made by the refinement (refinement_sweeps > 0) and its time (in seconds_rounding).
   Index refinement_swaps = 0;
-  std::string message;
+  std::string message;  ///< human-readable summary of the run
 };
 
 /// Matches G1 (n1 nodes) to G2 (n2 nodes); see the header comment. Both must be square with
@@ -173,6 +179,7 @@ double node_correctness(const std::vector<Index>& correspondence, const std::vec
 
 /// "assignment", "greedy"; "double", "float".
 std::string_view to_string(MatchingRounding r) noexcept;
+/// The lower-case name of the value (as the Python module and spd_app spell it).
 std::string_view to_string(MatchingPrecision p) noexcept;
 
 }  // namespace gwot

@@ -30,6 +30,7 @@ Index count_edges(const SparseMatrix<Scalar>& A);
 template <class Scalar>
 Vector<double> degrees(const SparseMatrix<Scalar>& A);
 
+/// Node weights of a graph: uniform or degree-based.
 enum class NodeWeighting {
   Uniform,  ///< p_i = 1 / n.
   Degree,   ///< p_i proportional to (degree_i + offset)^power (S-GWL's DataIO: p ~ degree).

@@ -35,13 +35,15 @@
 
 namespace gwot {
 
+/// How sinkhorn iterates (see the header comment).
 enum class SinkhornMethod { Auto, Kernel, Log, EpsilonScaling };
 
 /// Norm of the marginal error used by stopping rules.
 enum class MarginalNorm { L1, L2, Linf };
 
+/// Options of sinkhorn (defaults: POT's ot.sinkhorn).
 struct SinkhornOptions {
-  SinkhornMethod method = SinkhornMethod::Auto;
+  SinkhornMethod method = SinkhornMethod::Auto;  ///< see the header comment
   /// Maximum number of Sinkhorn iterations (POT numItermax). For EpsilonScaling, the budget
   /// of the final stage; the intermediate stages have epsilon_scaling_stage_iter each.
   int max_iter = 1000;
@@ -49,7 +51,7 @@ struct SinkhornOptions {
   double tol = 1e-9;
   /// Check the stopping rule every check_every iterations (POT: 10).
   int check_every = 10;
-  MarginalNorm norm = MarginalNorm::L2;
+  MarginalNorm norm = MarginalNorm::L2;  ///< norm of the marginal error (POT: L2)
   /// Relative tolerance on |sum a - sum b| / max(sum a, sum b); larger mismatches are
   /// rejected as invalid input (never below 100 ulps of the scalar type: 1.2e-5 for float).
   double mass_tol = 1e-6;
@@ -64,14 +66,15 @@ struct SinkhornOptions {
   double epsilon_scaling_factor = 0.25;
   /// Iteration budget of each intermediate stage, and its relative tolerance.
   int epsilon_scaling_stage_iter = 100;
-  double epsilon_scaling_stage_tol = 1e-4;
+  double epsilon_scaling_stage_tol = 1e-4;  ///< see epsilon_scaling_stage_iter
   /// OpenMP threads (0 = OpenMP's default); problems with n * m below parallel_min_entries
   /// run on one thread.
   int num_threads = 0;
-  Index parallel_min_entries = 1 << 14;
+  Index parallel_min_entries = 1 << 14;  ///< see num_threads
   /// Form the n x m plan in the result (the potentials are always returned).
   bool compute_plan = true;
 
+  /// True when the options are usable; otherwise false with the reason in *why.
   bool is_valid(std::string* why = nullptr) const;
   void validate() const;  ///< throws gwot::invalid_argument naming the option
 };
@@ -82,23 +85,27 @@ struct SinkhornOptions {
 /// log_v is accepted (size m) so that POT-style (log_u, log_v) pairs can be passed as they are.
 template <class Scalar>
 struct SinkhornWarmStart {
-  Vector<Scalar> log_u;
-  Vector<Scalar> log_v;
+  Vector<Scalar> log_u;  ///< log u (n), or empty
+  Vector<Scalar> log_v;  ///< log v (m), or empty
 };
 
+/// What sinkhorn returns: plan, scalings and potentials, costs, iterations and a status.
 template <class Scalar>
 struct SinkhornResult {
-  Status status = Status::NumericalFailure;
+  Status status = Status::NumericalFailure;  ///< Converged, MaxIterations or NumericalFailure
   SinkhornMethod method = SinkhornMethod::Auto;  ///< method that produced the result
-  int iterations = 0;
+  int iterations = 0;          ///< Sinkhorn iterations run (all stages)
   double marginal_error = 0.0;  ///< last measured column-marginal error (in options.norm)
   Matrix<Scalar> plan;          ///< T (empty when options.compute_plan is false)
-  Vector<Scalar> log_u, log_v;  ///< log-scalings: T = diag(e^log_u) e^{-M/reg} diag(e^log_v)
-  Vector<Scalar> f, g;          ///< dual potentials f = reg * log_u, g = reg * log_v
+  Vector<Scalar> log_u;         ///< log-scalings: T = diag(e^log_u) e^{-M/reg} diag(e^log_v)
+  Vector<Scalar> log_v;         ///< see log_u
+  Vector<Scalar> f;             ///< dual potential f = reg * log_u
+  Vector<Scalar> g;             ///< dual potential g = reg * log_v
   double transport_cost = 0.0;  ///< <T, M> (POT's sinkhorn2)
   double objective = 0.0;       ///< <T, M> + reg * sum T log T
-  std::string message;
+  std::string message;  ///< human-readable summary of the run
 
+  /// True for Status::Converged.
   bool converged() const noexcept { return status == Status::Converged; }
 };
 
@@ -108,10 +115,12 @@ struct SinkhornResult {
 SinkhornResult<double> sinkhorn(VectorCRef<double> a, VectorCRef<double> b, MatrixCRef<double> M,
                                 double reg, const SinkhornOptions& options = {},
                                 const SinkhornWarmStart<double>& warm_start = {});
+/// \overload
 SinkhornResult<float> sinkhorn(VectorCRef<float> a, VectorCRef<float> b, MatrixCRef<float> M,
                                float reg, const SinkhornOptions& options = {},
                                const SinkhornWarmStart<float>& warm_start = {});
 
+/// The lower-case name of the value (as the Python module and spd_app spell it).
 std::string_view to_string(SinkhornMethod m) noexcept;
 /// "l1", "l2", "linf".
 std::string_view to_string(MarginalNorm n) noexcept;

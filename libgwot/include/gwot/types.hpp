@@ -11,12 +11,16 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+/// libgwot: optimal transport on graphs. The whole public API is in this namespace.
 namespace gwot {
 
+/// Index type of every size and position: 64-bit signed (Eigen::Index).
 using Index = Eigen::Index;  // 64-bit signed on every supported platform
 
+/// Dense row-major matrix (NumPy order).
 template <class Scalar>
 using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+/// Dense column vector.
 template <class Scalar>
 using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 /// A vector of indices (e.g. an assignment's row -> column map).
@@ -25,8 +29,10 @@ using Indices = Eigen::Matrix<Index, Eigen::Dynamic, 1>;
 template <class Scalar>
 using IndexVector = Indices;
 
+/// Read-only view of a dense matrix: a row-major matrix, a Map or a block binds without a copy.
 template <class Scalar>
 using MatrixCRef = Eigen::Ref<const Matrix<Scalar>>;
+/// Read-only view of a vector, bound without a copy.
 template <class Scalar>
 using VectorCRef = Eigen::Ref<const Vector<Scalar>>;
 

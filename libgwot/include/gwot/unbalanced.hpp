@@ -29,6 +29,7 @@
 
 namespace gwot {
 
+/// Options of sinkhorn_unbalanced (defaults: POT's ot.sinkhorn_unbalanced).
 struct UnbalancedOptions {
   /// Maximum number of scaling iterations (POT numItermax = 1000).
   int max_iter = 1000;
@@ -37,26 +38,30 @@ struct UnbalancedOptions {
   /// OpenMP threads (0 = OpenMP's default); problems with n * m below parallel_min_entries
   /// run on one thread.
   int num_threads = 0;
-  Index parallel_min_entries = 1 << 14;
+  Index parallel_min_entries = 1 << 14;  ///< see num_threads
   /// Form the n x m plan in the result (the scalings and costs are always returned).
   bool compute_plan = true;
 
+  /// True when the options are usable; otherwise false with the reason in *why.
   bool is_valid(std::string* why = nullptr) const;
   void validate() const;  ///< throws gwot::invalid_argument naming the option
 };
 
+/// What sinkhorn_unbalanced returns: plan, scalings, costs, iterations and a status.
 template <class Scalar>
 struct UnbalancedResult {
   Status status = Status::MaxIterations;  ///< Converged, MaxIterations or NumericalFailure
-  int iterations = 0;
+  int iterations = 0;             ///< scaling iterations run
   double error = 0.0;             ///< the last err of the stopping rule
   Matrix<Scalar> plan;            ///< T = diag(u) K diag(v) (empty when not compute_plan)
-  Vector<Scalar> log_u, log_v;    ///< log of the scalings (log(u + 1e-300), as POT's log)
+  Vector<Scalar> log_u;           ///< log of the scalings (log(u + 1e-300), as POT's log)
+  Vector<Scalar> log_v;           ///< see log_u
   double transport_cost = 0.0;    ///< <T, M> (POT's sinkhorn_unbalanced2)
   double objective = 0.0;         ///< the whole objective of the problem above, at T
   double mass = 0.0;              ///< sum T, the mass transported
-  std::string message;
+  std::string message;  ///< human-readable summary of the run
 
+  /// True for Status::Converged.
   bool converged() const noexcept { return status == Status::Converged; }
 };
 
@@ -66,6 +71,7 @@ struct UnbalancedResult {
 UnbalancedResult<double> sinkhorn_unbalanced(VectorCRef<double> a, VectorCRef<double> b,
                                              MatrixCRef<double> M, double reg, double reg_m,
                                              const UnbalancedOptions& options = {});
+/// \overload
 UnbalancedResult<float> sinkhorn_unbalanced(VectorCRef<float> a, VectorCRef<float> b,
                                             MatrixCRef<float> M, double reg, double reg_m,
                                             const UnbalancedOptions& options = {});

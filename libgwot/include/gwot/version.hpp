@@ -5,5 +5,6 @@
 #define GWOT_VERSION_PATCH 0
 
 namespace gwot {
+/// The library's version, "major.minor.patch".
 inline constexpr const char* version_string = "0.1.0";
 }  // namespace gwot
