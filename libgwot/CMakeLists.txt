@@ -11,6 +11,7 @@ set(GWOT_SOURCES
   src/emd.cpp
   src/emd_1d.cpp
   src/unbalanced.cpp
+  src/barycenter.cpp
   src/network_simplex.cpp
   src/gromov_inputs.cpp
   src/gromov_loss.cpp

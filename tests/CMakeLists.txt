@@ -9,6 +9,7 @@ add_executable(gwot_tests
   test_emd_1d.cpp
   test_distance.cpp
   test_unbalanced.cpp
+  test_barycenter.cpp
   test_gromov.cpp
   test_graph.cpp
   test_graph_io.cpp
@@ -45,7 +46,7 @@ function(gwot_add_python_bindings_test)
     # (tests/python_package.sh; needs python3-build and python3-venv, else skipped, or under
     # CI=true failed).
     add_test(NAME python_package
-      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/python_package.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${_gwot_py_exe})
+      COMMAND sh ${PROJECT_SOURCE_DIR}/tests/python_package.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${_gwot_py_exe})
     set_tests_properties(python_package PROPERTIES
       ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1" TIMEOUT 600 SKIP_REGULAR_EXPRESSION "python_package: SKIP")
   endif()

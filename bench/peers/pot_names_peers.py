@@ -2,7 +2,8 @@
 """POT's helpers and 1-D solvers, gwot against POT side by side in one process, identical inputs.
 
 ot.dist (several metrics and dimensions), ot.emd_1d / ot.emd2_1d and ot.wasserstein_1d (one
-sample pair, and a batch of columns), ot.sinkhorn_unbalanced (the same iterations). Each row: the best of --reps timed calls on each side,
+sample pair, and a batch of columns), ot.sinkhorn_unbalanced and ot.barycenter (the same
+iterations on both sides). Each row: the best of --reps timed calls on each side,
 the largest difference of the results, and the ratio POT / gwot (> 1: gwot faster).
 
     PYTHONPATH=build/release/libgwot/python /usr/bin/python3 bench/peers/pot_names_peers.py [--markdown FILE]
@@ -74,6 +75,14 @@ def main():
             lambda: ot.sinkhorn_unbalanced(a, b, M, 0.05, 1.0, numItermax=100, stopThr=0),
             lambda: gwot.sinkhorn_unbalanced(a, b, M, 0.05, 1.0, numItermax=100, stopThr=0, warn=False),
             args.reps)
+    for n, k in ((200, 3), (1000, 4)):
+        x = np.linspace(0, 1, n)[:, None]
+        M = ot.dist(x, x)
+        A = rng.uniform(0.5, 1.5, (n, k))
+        A /= A.sum(axis=0)
+        row(lines, f"barycenter n = {n:,}, k = {k}, reg 0.01, 100 iterations",
+            lambda: ot.barycenter(A, M, 0.01, numItermax=100, stopThr=0, warn=False),
+            lambda: gwot.barycenter(A, M, 0.01, numItermax=100, stopThr=0, warn=False), args.reps)
     peer_report.emit(lines, args.markdown)
 
 

@@ -195,3 +195,46 @@ def test_sinkhorn_unbalanced_failures_and_errors():
     with pytest.raises(ValueError, match="argument 'a' has size 3 but the number of rows of M is 4"):
         gwot.sinkhorn_unbalanced(np.ones(3), None, M, 0.1, 1.0)
     assert gwot.sinkhorn_unbalanced(None, None, M.astype(np.float32), 0.1, 1.0).dtype == np.float32
+
+
+# --- barycenter ----------------------------------------------------------------------------
+
+@pytest.mark.parametrize("seed,n,k,reg", [(0, 30, 3, 0.05), (1, 50, 2, 0.01), (2, 20, 4, 0.2)])
+def test_barycenter_as_pot(seed, n, k, reg):
+    rng = np.random.default_rng(seed)
+    x = np.linspace(0, 1, n)[:, None]
+    M = ot.dist(x, x)
+    A = np.stack([hist(rng, n) for _ in range(k)], axis=1)
+    w = hist(rng, k)
+    # start='pot': POT's iterates, weighted or not.
+    b, lg = gwot.barycenter(A, M, reg, w, stopThr=1e-8, log=True, start="pot")
+    bp, lgp = ot.barycenter(A, M, reg, w, stopThr=1e-8, log=True)
+    assert lg["niter"] == lgp["niter"]  # the same iterations
+    np.testing.assert_allclose(b, bp, rtol=1e-7, atol=1e-12)
+    # The default start: with uniform weights the same barycenter as POT's at convergence ...
+    conv = dict(stopThr=1e-12, numItermax=100000)
+    np.testing.assert_allclose(gwot.barycenter(A, M, reg, **conv), ot.barycenter(A, M, reg, **conv),
+                               rtol=1e-7, atol=1e-12)
+    # ... and with non-uniform weights a different one (POT's fixed point is not the weighted
+    # barycenter: tests/test_barycenter.cpp checks the optimality condition).
+    assert np.abs(gwot.barycenter(A, M, reg, w, **conv) - ot.barycenter(A, M, reg, w, **conv)).max() > 1e-6
+
+
+def test_barycenter_warnings_and_errors():
+    n = 10
+    x = np.linspace(0, 1, n)[:, None]
+    M = ot.dist(x, x)
+    A = np.full((n, 2), 1.0 / n)
+    with pytest.warns(UserWarning, match="max_iter reached"):
+        gwot.barycenter(A, M, 0.01, numItermax=3, stopThr=0)
+    with pytest.raises(ValueError, match="'sinkhorn_log' is not supported"):
+        gwot.barycenter(A, M, 0.1, method="sinkhorn_log")
+    with pytest.raises(ValueError, match="argument 'A' column 0 sums to 2"):
+        gwot.barycenter(2 * A[:, :1], M, 0.1)
+    with pytest.raises(ValueError, match="argument 'M' is 9 x 9 but A has 10 rows"):
+        gwot.barycenter(A, M[:9, :9], 0.1)
+    with pytest.raises(ValueError, match="argument 'start' must be 'ones' or 'pot'"):
+        gwot.barycenter(A, M, 0.1, start="zeros")
+    with pytest.raises(ValueError, match="argument 'weights' sums to"):
+        gwot.barycenter(A, M, 0.1, weights=[0.5, 0.6])
+    assert gwot.barycenter(A.astype(np.float32), M.astype(np.float32), 0.1).dtype == np.float32

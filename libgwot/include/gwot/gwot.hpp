@@ -2,6 +2,7 @@
 #pragma once
 
 #include "gwot/assignment.hpp"
+#include "gwot/barycenter.hpp"
 #include "gwot/batched.hpp"
 #include "gwot/distance.hpp"
 #include "gwot/emd.hpp"

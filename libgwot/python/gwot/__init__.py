@@ -4,7 +4,7 @@ Drop-in names for POT and scipy users:
 
     import gwot as ot                   # ot.sinkhorn, ot.emd, ot.emd2, ot.sinkhorn2, ot.unif, ot.dist,
                                         # ot.emd_1d, ot.emd2_1d, ot.wasserstein_1d,
-                                        # ot.sinkhorn_unbalanced, ot.sinkhorn_unbalanced2
+                                        # ot.sinkhorn_unbalanced, ot.sinkhorn_unbalanced2, ot.barycenter
     from gwot import gromov             # gromov.gromov_wasserstein, entropic_..., fused_...
     from gwot import linear_sum_assignment   # scipy.optimize's conventions
 
@@ -20,6 +20,7 @@ from ._emd import emd, emd2, EmdSolver
 from ._emd_1d import emd_1d, emd2_1d, wasserstein_1d
 from ._utils import unif, dist
 from ._unbalanced import sinkhorn_unbalanced, sinkhorn_unbalanced2
+from ._barycenter import barycenter
 from ._assignment import linear_sum_assignment, hungarian
 from ._gromov import (
     gromov_wasserstein, gromov_wasserstein2,
@@ -34,7 +35,7 @@ from ._batched import batched_gw, graph_set_discrepancy, dsp_metric
 __all__ = [
     "InvalidArgument", "__version__",
     "sinkhorn", "sinkhorn2", "emd", "emd2", "EmdSolver", "emd_1d", "emd2_1d", "wasserstein_1d",
-    "unif", "dist", "sinkhorn_unbalanced", "sinkhorn_unbalanced2",
+    "unif", "dist", "sinkhorn_unbalanced", "sinkhorn_unbalanced2", "barycenter",
     "linear_sum_assignment", "hungarian",
     "gromov_wasserstein", "gromov_wasserstein2",
     "fused_gromov_wasserstein", "fused_gromov_wasserstein2",
