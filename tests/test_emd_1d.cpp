@@ -31,14 +31,6 @@ Vector<double> random_values(Index n, unsigned seed, double scale = 1.0) {
   return x;
 }
 
-Vector<double> random_weights(Index n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(0.1, 1.0);
-  Vector<double> w(n);
-  for (Index i = 0; i < n; ++i) w[i] = U(rng);
-  return w / w.sum();
-}
-
 Matrix<double> line_cost(const Vector<double>& x, const Vector<double>& y, Metric metric, double p) {
   Matrix<double> M(x.size(), y.size());
   for (Index i = 0; i < x.size(); ++i)
@@ -70,7 +62,7 @@ TEST_CASE("emd_1d: the monotone coupling is optimal, as the network simplex find
   for (unsigned seed = 0; seed < 12; ++seed) {
     const Index n = 3 + seed % 5, m = 2 + (seed * 7) % 9;
     const Vector<double> x = random_values(n, seed), y = random_values(m, seed + 100, 1.5);
-    const Vector<double> a = random_weights(n, seed + 200), b = random_weights(m, seed + 300);
+    const Vector<double> a = random_histogram(n, seed + 200), b = random_histogram(m, seed + 300);
     for (auto [metric, p] : {std::pair{Metric::SqEuclidean, 1.0}, std::pair{Metric::Euclidean, 1.0},
                              std::pair{Metric::Minkowski, 1.5}, std::pair{Metric::Minkowski, 3.0}}) {
       CAPTURE(seed);
@@ -121,7 +113,7 @@ TEST_CASE("wasserstein_1d: W_p^p as emd_1d's Minkowski cost, and W_1 as the inte
   for (unsigned seed = 0; seed < 10; ++seed) {
     const Index n = 1 + seed % 6, m = 2 + (seed * 5) % 7;
     const Vector<double> u = random_values(n, seed + 10), v = random_values(m, seed + 20, 2.0);
-    const Vector<double> uw = random_weights(n, seed + 30), vw = random_weights(m, seed + 40);
+    const Vector<double> uw = random_histogram(n, seed + 30), vw = random_histogram(m, seed + 40);
     CAPTURE(seed);
     for (double p : {1.0, 2.0, 2.5}) {
       Emd1dOptions o;

@@ -21,14 +21,6 @@ using namespace gwot::testing;  // test_util.hpp's helpers
 
 namespace {
 
-Vector<double> positive_weights(Index n, unsigned seed, double total) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(0.2, 1.0);
-  Vector<double> w(n);
-  for (Index i = 0; i < n; ++i) w[i] = U(rng);
-  return w * (total / w.sum());
-}
-
 // max_ij |d/dT_ij| of the objective: M + reg log T + reg_m log(T1 / a) + reg_m log(T^T 1 / b).
 double gradient_norm(const Matrix<double>& T, const Matrix<double>& M, const Vector<double>& a,
                      const Vector<double>& b, double reg, double reg_m) {
@@ -52,7 +44,7 @@ TEST_CASE("unbalanced: the returned plan satisfies the optimality condition of t
     CAPTURE(n);
     CAPTURE(reg_m);
     const Matrix<double> M = sq_distances(gaussian_points(n, 2, unsigned(n)), gaussian_points(m, 2, unsigned(m + 50)));
-    const Vector<double> a = positive_weights(n, 1, 1.0), b = positive_weights(m, 2, mass_b);
+    const Vector<double> a = random_histogram(n, 1, 1.0), b = random_histogram(m, 2, mass_b);
     const auto r = gwot::sinkhorn_unbalanced(a, b, M, reg, reg_m, o);
     REQUIRE(r.converged());
     CHECK(gradient_norm(r.plan, M, a, b, reg, reg_m) < 1e-9);
@@ -80,7 +72,7 @@ TEST_CASE("unbalanced: the returned plan satisfies the optimality condition of t
 
 TEST_CASE("unbalanced: with a large reg_m the plan approaches balanced Sinkhorn's") {
   const Matrix<double> M = sq_distances(gaussian_points(8, 2, 3), gaussian_points(7, 2, 4));
-  const Vector<double> a = positive_weights(8, 5, 1.0), b = positive_weights(7, 6, 1.0);
+  const Vector<double> a = random_histogram(8, 5, 1.0), b = random_histogram(7, 6, 1.0);
   gwot::SinkhornOptions so;
   so.tol = 1e-12;
   so.max_iter = 100000;

@@ -20,6 +20,15 @@ inline Matrix<double> gaussian_points(Index n, Index d, unsigned seed) {
   return x;
 }
 
+/// n weights drawn uniformly from [0.2, 1), scaled to the given total, from a fixed seed.
+inline Vector<double> random_histogram(Index n, unsigned seed, double total = 1.0) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.2, 1.0);
+  Vector<double> w(n);
+  for (Index i = 0; i < n; ++i) w[i] = U(rng);
+  return w * (total / w.sum());
+}
+
 /// Uniform weights 1/n.
 inline Vector<double> uniform(Index n) { return Vector<double>::Constant(n, 1.0 / double(n)); }
 

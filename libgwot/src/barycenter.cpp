@@ -59,22 +59,14 @@ BarycenterResult<S> solve(MatrixCRef<S> A, MatrixCRef<S> M, double reg, VectorCR
       detail::throw_invalid_arg(fn, "A", "column " + std::to_string(l) + " sums to " + std::to_string(s) +
                                              ", not 1 (each column is a histogram)");
   }
-  Vector<S> w;
-  if (w_in.size() == 0) {
-    w = Vector<S>::Constant(k, S(1.0 / double(k)));
-  } else {
-    detail::require_size(fn, "weights", w_in.size(), k, "the number of columns of A");
-    const double s = detail::require_histogram(fn, "weights", w_in);
-    if (!(std::abs(s - 1.0) <= mass_tol))
-      detail::throw_invalid_arg(fn, "weights", "sums to " + std::to_string(s) + ", not 1");
-    w = w_in;
-  }
+  const Vector<S> w = detail::histogram_or_uniform<S>(fn, "weights", w_in, k, "the number of columns of A");
+  if (const double s = double(w.sum()); !(std::abs(s - 1.0) <= mass_tol))
+    detail::throw_invalid_arg(fn, "weights", "sums to " + std::to_string(s) + ", not 1");
 
   const Matrix<S> K = (M.array() * S(-1.0 / reg)).exp().matrix();
-  const Matrix<S> Am = A;
   // Start: U = 1, or POT's: UKv = K (A (/) colsum(K)), U = geometric mean of UKv's rows (/) UKv.
   const Vector<S> col_sums = K.colwise().sum().transpose();
-  Matrix<S> UKv = K * (Am.array().colwise() / col_sums.array()).matrix();
+  Matrix<S> UKv = K * (A.array().colwise() / col_sums.array()).matrix();
   Matrix<S> U = Matrix<S>::Ones(n, k);
   if (o.pot_start) {
     const Vector<S> gm = (UKv.array().log().rowwise().mean()).exp().matrix();
@@ -88,7 +80,7 @@ BarycenterResult<S> solve(MatrixCRef<S> A, MatrixCRef<S> M, double reg, VectorCR
   for (int it = 0; it < o.max_iter; ++it) {
     UKv_prev = UKv;
     KU.noalias() = K * U;
-    UKv = U.array() * (K * (Am.array() / KU.array()).matrix()).array();
+    UKv = U.array() * (K * (A.array() / KU.array()).matrix()).array();
     const Vector<S> bar = geometric_bar(UKv, w);
     U = (U.array().colwise() * bar.array()) / UKv.array();
     r.iterations = it + 1;

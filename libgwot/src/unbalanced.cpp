@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "option_rules.hpp"
 #include "validate.hpp"
@@ -23,6 +24,9 @@ void UnbalancedOptions::validate() const { detail::validate_options("UnbalancedO
 
 namespace {
 
+/// The rows [first, second) of n that thread t of T works on: even blocks, in order.
+inline std::pair<Index, Index> row_block(Index n, Index t, Index T) { return {n * t / T, n * (t + 1) / T}; }
+
 /// out = K x, the rows split evenly between the threads, each block by Eigen's vectorised
 /// matrix-vector product (K row-major: every row a contiguous dot product).
 template <class S>
@@ -30,8 +34,7 @@ void rows_times(const Matrix<S>& K, const Vector<S>& x, Vector<S>& out, int thre
   const Index n = K.rows();
 #pragma omp parallel num_threads(threads)
   {
-    const Index t = omp_get_thread_num(), T = omp_get_num_threads();
-    const Index r0 = n * t / T, r1 = n * (t + 1) / T;
+    const auto [r0, r1] = row_block(n, omp_get_thread_num(), omp_get_num_threads());
     if (r1 > r0) out.segment(r0, r1 - r0).noalias() = K.middleRows(r0, r1 - r0) * x;
   }
 }
@@ -45,9 +48,9 @@ void columns_times(const Matrix<S>& K, const Vector<S>& x, Vector<S>& out, int t
   partial.setZero(threads, m);
 #pragma omp parallel num_threads(threads)
   {
-    const Index t = omp_get_thread_num(), T = omp_get_num_threads();
-    auto acc = partial.row(t);
-    for (Index i = n * t / T; i < n * (t + 1) / T; ++i) acc.noalias() += x[i] * K.row(i);
+    const auto [r0, r1] = row_block(n, omp_get_thread_num(), omp_get_num_threads());
+    auto acc = partial.row(omp_get_thread_num());
+    for (Index i = r0; i < r1; ++i) acc.noalias() += x[i] * K.row(i);
   }
   out = partial.colwise().sum().transpose();
 }
@@ -56,11 +59,6 @@ template <class S>
 double relative_change(const Vector<S>& now, const Vector<S>& before) {
   const double scale = std::max({double(now.cwiseAbs().maxCoeff()), double(before.cwiseAbs().maxCoeff()), 1.0});
   return double((now - before).cwiseAbs().maxCoeff()) / scale;
-}
-
-template <class S>
-bool all_finite(const Vector<S>& x) {
-  return x.allFinite();
 }
 
 /// Generalised KL(x | y) = sum x log(x / y) - x + y, with 0 log 0 = 0.
@@ -85,15 +83,8 @@ UnbalancedResult<S> solve(VectorCRef<S> a_in, VectorCRef<S> b_in, MatrixCRef<S> 
   if (!(reg_m > 0 && std::isfinite(reg_m)))
     detail::throw_invalid_arg(fn, "reg_m", "must be finite and > 0 (for exact marginals use sinkhorn)");
   detail::require_finite(fn, "M", M);
-  // Given weights, checked; or uniform (1/size), as POT.
-  const auto weights = [&](VectorCRef<S> w, const char* name, Index size, const char* what) -> Vector<S> {
-    if (w.size() == 0) return Vector<S>::Constant(size, S(1.0 / double(size)));
-    detail::require_size(fn, name, w.size(), size, what);
-    detail::require_histogram(fn, name, w);
-    return w;
-  };
-  const Vector<S> a = weights(a_in, "a", n, "the number of rows of M");
-  const Vector<S> b = weights(b_in, "b", m, "the number of columns of M");
+  const Vector<S> a = detail::histogram_or_uniform<S>(fn, "a", a_in, n, "the number of rows of M");
+  const Vector<S> b = detail::histogram_or_uniform<S>(fn, "b", b_in, m, "the number of columns of M");
   const int threads = n * m >= o.parallel_min_entries ? (o.num_threads > 0 ? o.num_threads : omp_get_max_threads()) : 1;
 
   // K = exp(-M / reg) by Eigen's vectorised exp, a block of rows per thread.
@@ -101,8 +92,7 @@ UnbalancedResult<S> solve(VectorCRef<S> a_in, VectorCRef<S> b_in, MatrixCRef<S> 
   const S minus_inv_reg = S(-1.0 / reg);
 #pragma omp parallel num_threads(threads)
   {
-    const Index t = omp_get_thread_num(), T = omp_get_num_threads();
-    const Index r0 = n * t / T, r1 = n * (t + 1) / T;
+    const auto [r0, r1] = row_block(n, omp_get_thread_num(), omp_get_num_threads());
     if (r1 > r0) K.middleRows(r0, r1 - r0) = (M.middleRows(r0, r1 - r0).array() * minus_inv_reg).exp().matrix();
   }
   const double phi = reg_m / (reg_m + reg);
@@ -120,7 +110,7 @@ UnbalancedResult<S> solve(VectorCRef<S> a_in, VectorCRef<S> b_in, MatrixCRef<S> 
     columns_times(K, u, Ktu, threads, partial);
     for (Index j = 0; j < m; ++j) v[j] = S(std::pow(double(b[j]) / double(Ktu[j]), phi));
     r.iterations = it + 1;
-    if ((Ktu.array() == S(0)).any() || !all_finite(u) || !all_finite(v)) {
+    if ((Ktu.array() == S(0)).any() || !u.allFinite() || !v.allFinite()) {
       u = u_prev;
       v = v_prev;
       r.status = Status::NumericalFailure;
@@ -148,10 +138,10 @@ UnbalancedResult<S> solve(VectorCRef<S> a_in, VectorCRef<S> b_in, MatrixCRef<S> 
   const Vector<double> vd = v.template cast<double>();
 #pragma omp parallel num_threads(threads) reduction(+ : cost)
   {
-    const Index t = omp_get_thread_num(), T = omp_get_num_threads();
-    auto cols_t = cols_partial.row(t);
+    const auto [r0, r1] = row_block(n, omp_get_thread_num(), omp_get_num_threads());
+    auto cols_t = cols_partial.row(omp_get_thread_num());
     Eigen::Array<double, 1, Eigen::Dynamic> row(m);
-    for (Index i = n * t / T; i < n * (t + 1) / T; ++i) {
+    for (Index i = r0; i < r1; ++i) {
       row = double(u[i]) * K.row(i).template cast<double>().array() * vd.transpose().array();
       if (o.compute_plan) r.plan.row(i) = row.template cast<S>().matrix();
       rows[i] = row.sum();

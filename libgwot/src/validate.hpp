@@ -67,6 +67,17 @@ double mass_tolerance(double requested) {
 void require_size(const char* function, const char* arg, Index actual, Index expected,
                   const char* what);
 
+/// A histogram argument that may be empty: uniform weights 1/size then (POT's convention),
+/// else checked for its size (`what` names the size it must match) and as a histogram.
+template <class S>
+Vector<S> histogram_or_uniform(const char* function, const char* arg, const Eigen::Ref<const Vector<S>>& w,
+                               Index size, const char* what) {
+  if (w.size() == 0) return Vector<S>::Constant(size, S(1.0 / double(size)));
+  require_size(function, arg, w.size(), size, what);
+  require_histogram(function, arg, w);
+  return w;
+}
+
 /// The body of every Options::validate(): throws with the reason is_valid() gives.
 template <class Options>
 void validate_options(const char* name, const Options& options) {
