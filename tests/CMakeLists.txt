@@ -11,6 +11,7 @@ add_executable(gwot_tests
   test_unbalanced.cpp
   test_barycenter.cpp
   test_gromov.cpp
+  test_gromov_barycenter.cpp
   test_graph.cpp
   test_graph_io.cpp
   test_batched.cpp

@@ -34,16 +34,22 @@ def row(lines, what, pot_fn, gwot_fn, reps):
     lines.append(f"| {what} | {t_pot * 1e3:.2f} | {t_gw * 1e3:.2f} | {t_pot / t_gw:.2f} | {diff:.1e} |")
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--reps", type=int, default=5)
+def start(doc, default_reps):
+    """The command line (--reps, --markdown), warnings off, and the table's header lines."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--reps", type=int, default=default_reps)
     ap.add_argument("--markdown")
     args = ap.parse_args()
     warnings.filterwarnings("ignore")
-    rng = np.random.default_rng(0)
     lines = [f"POT {ot.__version__}, gwot {gwot.__version__}, numpy {np.__version__}, Python "
              f"{platform.python_version()}; best of {args.reps} calls per side", "",
              "| call | POT (ms) | gwot (ms) | POT / gwot | max abs diff |", "|---|---:|---:|---:|---:|"]
+    return args, lines
+
+
+def main():
+    args, lines = start(__doc__, 5)
+    rng = np.random.default_rng(0)
     for n, d, metric in [(1000, 2, "sqeuclidean"), (1000, 64, "sqeuclidean"), (1000, 64, "euclidean"),
                          (1000, 8, "cityblock"), (1000, 64, "cosine"), (1000, 8, "minkowski"),
                          (1000, 8, "chebyshev"), (1000, 8, "canberra")]:

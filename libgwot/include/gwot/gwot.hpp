@@ -8,6 +8,7 @@
 #include "gwot/emd.hpp"
 #include "gwot/emd_1d.hpp"
 #include "gwot/gromov.hpp"
+#include "gwot/gromov_barycenter.hpp"
 #include "gwot/graph_set.hpp"
 #include "gwot/graph.hpp"
 #include "gwot/error.hpp"

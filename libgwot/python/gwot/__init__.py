@@ -5,7 +5,8 @@ Drop-in names for POT and scipy users:
     import gwot as ot                   # ot.sinkhorn, ot.emd, ot.emd2, ot.sinkhorn2, ot.unif, ot.dist,
                                         # ot.emd_1d, ot.emd2_1d, ot.wasserstein_1d,
                                         # ot.sinkhorn_unbalanced, ot.sinkhorn_unbalanced2, ot.barycenter
-    from gwot import gromov             # gromov.gromov_wasserstein, entropic_..., fused_...
+    from gwot import gromov             # gromov.gromov_wasserstein, entropic_..., fused_...,
+                                        # gromov.gromov_barycenters, entropic_gromov_barycenters
     from gwot import linear_sum_assignment   # scipy.optimize's conventions
 
 Arrays: float32 and float64 are used as they are (C-contiguous arrays without a copy);
@@ -22,14 +23,15 @@ from ._utils import unif, dist
 from ._unbalanced import sinkhorn_unbalanced, sinkhorn_unbalanced2
 from ._barycenter import barycenter
 from ._assignment import linear_sum_assignment, hungarian
-from ._gromov import (
+from .gromov import (
     gromov_wasserstein, gromov_wasserstein2,
     fused_gromov_wasserstein, fused_gromov_wasserstein2,
     entropic_gromov_wasserstein, entropic_gromov_wasserstein2,
     entropic_fused_gromov_wasserstein, entropic_fused_gromov_wasserstein2,
     gw_tensor_product, gw_loss, gromov_gradients, gw_distance,
+    gromov_barycenters, entropic_gromov_barycenters,
 )
-from . import _gromov as gromov  # ot.gromov-style namespace: gwot.gromov.gromov_wasserstein
+from . import gromov  # ot.gromov-style namespace: gwot.gromov.gromov_wasserstein, gromov_barycenters
 from ._batched import batched_gw, graph_set_discrepancy, dsp_metric
 
 __all__ = [
@@ -42,5 +44,6 @@ __all__ = [
     "entropic_gromov_wasserstein", "entropic_gromov_wasserstein2",
     "entropic_fused_gromov_wasserstein", "entropic_fused_gromov_wasserstein2",
     "gw_tensor_product", "gw_loss", "gromov_gradients", "gw_distance", "gromov",
+    "gromov_barycenters", "entropic_gromov_barycenters",
     "batched_gw", "graph_set_discrepancy", "dsp_metric",
 ]

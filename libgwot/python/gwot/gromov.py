@@ -1,0 +1,19 @@
+"""ot.gromov-style namespace: gwot.gromov.gromov_wasserstein, entropic_..., fused_...,
+gromov_barycenters, entropic_gromov_barycenters."""
+from ._gromov import (  # noqa: F401
+    gromov_wasserstein, gromov_wasserstein2,
+    fused_gromov_wasserstein, fused_gromov_wasserstein2,
+    entropic_gromov_wasserstein, entropic_gromov_wasserstein2,
+    entropic_fused_gromov_wasserstein, entropic_fused_gromov_wasserstein2,
+    gw_tensor_product, gw_loss, gromov_gradients, gw_distance,
+)
+from ._gromov_barycenter import gromov_barycenters, entropic_gromov_barycenters  # noqa: F401
+
+__all__ = [
+    "gromov_wasserstein", "gromov_wasserstein2",
+    "fused_gromov_wasserstein", "fused_gromov_wasserstein2",
+    "entropic_gromov_wasserstein", "entropic_gromov_wasserstein2",
+    "entropic_fused_gromov_wasserstein", "entropic_fused_gromov_wasserstein2",
+    "gw_tensor_product", "gw_loss", "gromov_gradients", "gw_distance",
+    "gromov_barycenters", "entropic_gromov_barycenters",
+]
