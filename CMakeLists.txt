@@ -19,6 +19,7 @@ option(GWOT_BUILD_EXAMPLES "Build the examples in-tree" ON)
 option(GWOT_NATIVE "Compile for this machine's CPU (-march=native); turn OFF for packaging" ON)
 option(GWOT_WERROR "Treat compiler warnings as errors (CI builds)" OFF)
 set(GWOT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+option(GWOT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; docs/reliability.md)" OFF)
 
 include(GwotCompilerFlags)
 include(GwotCompileTime)

@@ -4,6 +4,9 @@
 add_library(gwot_build_flags INTERFACE)
 target_compile_options(gwot_build_flags INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
+# Clang reports an OpenMP simd loop it could not vectorise as a warning (-Wpass-failed): a
+# missed optimisation hint, not a defect, so it must not fail -Werror builds.
+target_compile_options(gwot_build_flags INTERFACE $<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>)
 if(GWOT_WERROR)
   target_compile_options(gwot_build_flags INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-Werror>)
 endif()
@@ -23,4 +26,13 @@ if(GWOT_SANITIZE)
   target_compile_options(gwot_build_flags INTERFACE
     -fsanitize=${GWOT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(gwot_build_flags INTERFACE -fsanitize=${GWOT_SANITIZE})
+endif()
+if(GWOT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GWOT_FUZZ=ON needs clang (libFuzzer), but the C++ compiler is "
+                        "${CMAKE_CXX_COMPILER_ID}: configure with CXX=clang++-14 (Debian: clang-14, "
+                        "libclang-rt-14-dev, libomp-14-dev), e.g. the asan preset")
+  endif()
+  # Coverage instrumentation for the fuzzer in every object; only the fuzz targets link its main.
+  target_compile_options(gwot_build_flags INTERFACE -fsanitize=fuzzer-no-link)
 endif()

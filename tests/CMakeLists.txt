@@ -16,6 +16,7 @@ add_executable(gwot_tests
   test_graph_io.cpp
   test_batched.cpp
   test_enum_names.cpp
+  test_fuzz_regressions.cpp
 )
 target_link_libraries(gwot_tests PRIVATE gwot::gwot doctest::doctest gwot_build_flags)
 gwot_unity_build(gwot_tests 5)
@@ -86,4 +87,9 @@ endif()
 # The application's tests (spd_app), when the application is built.
 if(TARGET spd_cli)
   add_subdirectory(app)
+endif()
+
+# libFuzzer targets and their smoke runs (GWOT_FUZZ=ON: the asan preset, with clang).
+if(GWOT_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -361,7 +361,8 @@ TEST_CASE("linear_sum_assignment: solvers agree up to 300x300") {
   std::mt19937_64 rng(7);
   const std::vector<std::pair<Index, Index>> shapes = {
       {20, 20}, {50, 50}, {120, 120}, {300, 300}, {40, 90}, {90, 40}, {200, 300}, {300, 200}};
-  for (const auto& [nr, nc] : shapes) {
+  for (const auto& shape : shapes) {
+    const Index nr = shape.first, nc = shape.second;  // not structured bindings: CAPTURE is a lambda (clang 14)
     for (int kind = 0; kind < 3; ++kind) {
       // kind 0: real U[0,1); kind 1: integers 0..n/10 (ties); kind 2: integers 0..2.
       const int hi = kind == 1 ? int(std::max<Index>(1, std::min(nr, nc) / 10)) : 2;

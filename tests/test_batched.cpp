@@ -61,7 +61,8 @@ BatchedGWOptions reference_options() {
 }  // namespace
 
 TEST_CASE("reference-identical mode matches the scalar reference algorithm (double and float)") {
-  for (auto [n, m] : {std::pair<Index, Index>{4, 4}, {3, 5}, {5, 3}, {2, 6}}) {
+  for (const auto& size : {std::pair<Index, Index>{4, 4}, {3, 5}, {5, 3}, {2, 6}}) {
+    const Index n = size.first, m = size.second;  // not a structured binding: CAPTURE is a lambda (clang 14)
     CAPTURE(n);
     CAPTURE(m);
     const Index ns = 7, nt = 11;  // 77 problems: several SIMD blocks and a partial one

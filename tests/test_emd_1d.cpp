@@ -63,8 +63,10 @@ TEST_CASE("emd_1d: the monotone coupling is optimal, as the network simplex find
     const Index n = 3 + seed % 5, m = 2 + (seed * 7) % 9;
     const Vector<double> x = random_values(n, seed), y = random_values(m, seed + 100, 1.5);
     const Vector<double> a = random_histogram(n, seed + 200), b = random_histogram(m, seed + 300);
-    for (auto [metric, p] : {std::pair{Metric::SqEuclidean, 1.0}, std::pair{Metric::Euclidean, 1.0},
-                             std::pair{Metric::Minkowski, 1.5}, std::pair{Metric::Minkowski, 3.0}}) {
+    for (const auto& cfg : {std::pair{Metric::SqEuclidean, 1.0}, std::pair{Metric::Euclidean, 1.0},
+                            std::pair{Metric::Minkowski, 1.5}, std::pair{Metric::Minkowski, 3.0}}) {
+      const Metric metric = cfg.first;  // not structured bindings: CAPTURE is a lambda (clang 14)
+      const double p = cfg.second;
       CAPTURE(seed);
       CAPTURE(gwot::to_string(metric));
       Emd1dOptions o;

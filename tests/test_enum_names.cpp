@@ -14,7 +14,9 @@ namespace {
 template <class E>
 void check_names(const std::vector<std::pair<E, std::string_view>>& expected) {
   std::set<std::string_view> seen;
-  for (const auto& [value, name] : expected) {
+  for (const auto& entry : expected) {
+    const E value = entry.first;
+    const std::string_view name = entry.second;  // not a structured binding: CAPTURE is a lambda (clang 14)
     CAPTURE(name);
     CHECK(gwot::to_string(value) == name);
     CHECK(seen.insert(name).second);

@@ -39,8 +39,11 @@ TEST_CASE("unbalanced: the returned plan satisfies the optimality condition of t
   UnbalancedOptions o;
   o.tol = 1e-13;
   o.max_iter = 100000;
-  for (auto [n, m, reg, reg_m, mass_b] : {std::tuple{6, 9, 0.5, 1.0, 1.0}, std::tuple{10, 4, 0.1, 0.3, 2.5},
-                                          std::tuple{3, 3, 1.0, 10.0, 0.4}}) {
+  for (const auto& cfg : {std::tuple{6, 9, 0.5, 1.0, 1.0}, std::tuple{10, 4, 0.1, 0.3, 2.5},
+                          std::tuple{3, 3, 1.0, 10.0, 0.4}}) {
+    // not structured bindings: CAPTURE and the lambda below use them (clang 14)
+    const int n = std::get<0>(cfg), m = std::get<1>(cfg);
+    const double reg = std::get<2>(cfg), reg_m = std::get<3>(cfg), mass_b = std::get<4>(cfg);
     CAPTURE(n);
     CAPTURE(reg_m);
     const Matrix<double> M = sq_distances(gaussian_points(n, 2, unsigned(n)), gaussian_points(m, 2, unsigned(m + 50)));

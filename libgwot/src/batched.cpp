@@ -355,9 +355,17 @@ BatchedGWResult<S> solve(const char* fn, const GraphBatch<S>& src, const GraphBa
     if (g.count > 0 && !g.data) detail::throw_invalid_arg(fn, name, "has no data");
     if (g.n < 1 || g.n > 16)
       detail::throw_invalid_arg(fn, name, "must have between 1 and 16 nodes per graph, got " + std::to_string(g.n));
-    for (Index k = 0; k < g.count * g.n * g.n; ++k)
+    // The value sums up to 16^4 squared differences: entries beyond sqrt(max) / 1024 would
+    // overflow it to inf or NaN (found by fuzzing), so they are refused by name instead.
+    const double limit = std::sqrt(double(std::numeric_limits<S>::max())) / 1024.0;
+    for (Index k = 0; k < g.count * g.n * g.n; ++k) {
       if (!std::isfinite(g.data[k]))
         detail::throw_invalid_arg(fn, name, "has a NaN or infinite entry in graph " + std::to_string(k / (g.n * g.n)));
+      if (std::abs(double(g.data[k])) > limit)
+        detail::throw_invalid_arg(fn, name, "has an entry of magnitude " + std::to_string(std::abs(double(g.data[k]))) +
+                                                " in graph " + std::to_string(k / (g.n * g.n)) + ", beyond " +
+                                                std::to_string(limit) + " (its squares would overflow the GW value)");
+    }
   };
   check_batch(src, "sources");
   check_batch(tgt, "targets");

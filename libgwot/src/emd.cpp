@@ -85,6 +85,14 @@ struct EmdCore {
   EmdResult<Scalar> solve(const char* fn, MatrixCRef<Scalar> M) {
     configure(fn, M.rows(), M.cols());
     detail::require_finite(fn, "M", M);
+    // The potentials are sums and differences of costs along the basis tree: costs beyond 1e300
+    // would overflow them to +-inf (found by fuzzing), so they are refused by name instead.
+    for (Index j = 0; j < M.cols(); ++j)
+      for (Index i = 0; i < M.rows(); ++i)
+        if (std::abs(double(M(i, j))) > 1e300)
+          detail::throw_invalid_arg(fn, "M", "has an entry of magnitude " + std::to_string(std::abs(double(M(i, j)))) +
+                                                 " at " + detail::describe_index(i, j) +
+                                                 ", beyond 1e300 (the simplex's potentials would overflow)");
     const Index nk = Index(rows.size()), mk = Index(cols.size());
     const Scalar* data = M.data();
     Index ld = M.outerStride();

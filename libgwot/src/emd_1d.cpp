@@ -110,7 +110,9 @@ std::pair<SortedSample, SortedSample> prepare_1d(const char* fn, VectorCRef<S> x
 template <class S>
 Emd1dResult<S> solve_1d(VectorCRef<S> x_a, VectorCRef<S> x_b, VectorCRef<S> a_in, VectorCRef<S> b_in,
                         const Emd1dOptions& o) {
-  const auto [sa, sb] = prepare_1d<S>("emd_1d", x_a, x_b, a_in, b_in, o);
+  const auto samples = prepare_1d<S>("emd_1d", x_a, x_b, a_in, b_in, o);
+  const auto& sa = samples.first;  // not structured bindings: the lambda below uses them (clang 14)
+  const auto& sb = samples.second;
   Emd1dResult<S> r;
   r.flow.reserve(sa.x.size() + sb.x.size() - 1);
   r.cost = monotone_coupling(sa, sb, o, [&](std::size_t i, std::size_t j, double mass) {

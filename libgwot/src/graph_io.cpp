@@ -86,10 +86,14 @@ enum class Sym { General, Symmetric, Skew };
 
 template <class Scalar>
 SparseMatrix<Scalar> read_matrix_market(const std::string& path) {
-  constexpr const char* fn = "read_matrix_market";
   std::ifstream in(path, std::ios::binary);
-  if (!in) fail_file(fn, path, std::string("cannot open (") + std::strerror(errno) + ")");
+  if (!in) fail_file("read_matrix_market", path, std::string("cannot open (") + std::strerror(errno) + ")");
+  return read_matrix_market<Scalar>(in, path);
+}
 
+template <class Scalar>
+SparseMatrix<Scalar> read_matrix_market(std::istream& in, const std::string& path) {
+  constexpr const char* fn = "read_matrix_market";
   std::string line;
   long long lineno = 0;
   if (!std::getline(in, line)) fail_file(fn, path, "is empty, not a Matrix Market file");
@@ -188,8 +192,11 @@ SparseMatrix<Scalar> read_matrix_market(const std::string& path) {
     else expected = rows * (rows - 1) / 2;
   }
 
+  // Reserve for what the size line declares, but not beyond 2^20 entries: a short file that
+  // declares 10^8 entries must not cost gigabytes before its first entry is read; a large one
+  // grows the vector geometrically from there.
   std::vector<Eigen::Triplet<Scalar, Index>> trip;
-  trip.reserve(static_cast<std::size_t>(std::min<long long>(expected, 1LL << 26)) *
+  trip.reserve(static_cast<std::size_t>(std::min<long long>(expected, 1LL << 20)) *
                (sym == Sym::General ? 1 : 2));
   auto add = [&](long long i, long long j, double v) {  // 0-based
     trip.emplace_back(Index(i), Index(j), Scalar(v));
@@ -334,9 +341,13 @@ void write_matrix_market(const std::string& path, const SparseMatrix<Scalar>& A,
 }
 
 std::vector<Index> read_index_file(const std::string& path) {
-  constexpr const char* fn = "read_index_file";
   std::ifstream in(path, std::ios::binary);
-  if (!in) fail_file(fn, path, std::string("cannot open (") + std::strerror(errno) + ")");
+  if (!in) fail_file("read_index_file", path, std::string("cannot open (") + std::strerror(errno) + ")");
+  return read_index_file(in, path);
+}
+
+std::vector<Index> read_index_file(std::istream& in, const std::string& path) {
+  constexpr const char* fn = "read_index_file";
   std::vector<Index> out;
   std::string line;
   long long lineno = 0;
@@ -356,6 +367,8 @@ std::vector<Index> read_index_file(const std::string& path) {
 
 template SparseMatrix<double> read_matrix_market<double>(const std::string&);
 template SparseMatrix<float> read_matrix_market<float>(const std::string&);
+template SparseMatrix<double> read_matrix_market<double>(std::istream&, const std::string&);
+template SparseMatrix<float> read_matrix_market<float>(std::istream&, const std::string&);
 template void write_matrix_market<double>(const std::string&, const SparseMatrix<double>&,
                                           const MatrixMarketWriteOptions&);
 template void write_matrix_market<float>(const std::string&, const SparseMatrix<float>&,

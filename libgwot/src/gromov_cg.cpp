@@ -39,7 +39,7 @@ GromovResult<S> conditional_gradient(const char* fn, const detail::GWObjective<S
                                      const GromovOptions& opt) {
   const Index n = obj.n, m = obj.m;
   const std::size_t np = obj.parts.size();
-  Matrix<S> G = G0.size() ? Matrix<S>(G0) : Matrix<S>(in.p * in.q.transpose() / S(in.mass));
+  Matrix<S> G = G0.size() ? Matrix<S>(G0) : Matrix<S>((in.p / S(in.mass)) * in.q.transpose());
   std::vector<Matrix<S>> H(np), D(np);
   Matrix<S> tmp, grad;
   for (std::size_t s = 0; s < np; ++s) obj.parts[s].product(G, H[s], tmp);

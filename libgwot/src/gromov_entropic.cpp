@@ -18,7 +18,7 @@ GromovResult<S> entropic_loop(const char* fn, const detail::GWObjective<S>& obj,
                               const EntropicGromovOptions& opt) {
   const std::size_t np = obj.parts.size();
   const S eps = S(epsilon);
-  Matrix<S> T = G0.size() ? Matrix<S>(G0) : Matrix<S>(in.p * in.q.transpose() / S(in.mass));
+  Matrix<S> T = G0.size() ? Matrix<S>(G0) : Matrix<S>((in.p / S(in.mass)) * in.q.transpose());
   // Three n x m buffers in the loop (each new one costs its page faults, which dominate at
   // n ~ 1000 on a virtual machine): the plan T, the previous plan (which becomes the next
   // kernel scratch once the stopping test has read it; the Sinkhorn forms the plan in place

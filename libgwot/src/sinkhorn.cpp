@@ -362,6 +362,33 @@ SinkhornResult<S> sinkhorn_unchecked(const S* a, const S* b, double sa, MatrixCR
   // sum T log T = sum_i r_i log_u_i + sum_j c_j log_v_j - <T, M> / reg, zero-mass rows skipped.
   res.objective = double(reg) * sum.potential_term;
 
+  // The plan as formed must have the marginals the iterations measured. Where the cost range
+  // is beyond what S resolves at this reg (float, costs of 1e12 at reg 10: f_i - M_ij loses
+  // every digit), the potentials can meet tol while the plan they give is off (found by
+  // fuzzing, docs/reliability.md). So the reported error is that of the formed plan when it is
+  // larger; a plan that is non-finite, misses the rows by more than 1e-3 of the mass, or
+  // (converged) misses tol beyond rounding is a numerical failure. One pass over the plan.
+  if (plan_out && plan_out->size() == n * m && res.status != Status::NumericalFailure) {
+    const Matrix<S>& T = *plan_out;
+    const Vector<S> rows = T.rowwise().sum(), cols = T.colwise().sum().transpose();
+    const double row_err = marginal_error<S>(rows, Eigen::Map<const Vector<S>>(a, n), opt.norm);
+    const double col_err = marginal_error<S>(cols, Eigen::Map<const Vector<S>>(b, m), opt.norm);
+    if (col_err > res.marginal_error || !std::isfinite(col_err)) res.marginal_error = col_err;
+    std::string why;
+    if (!T.allFinite()) why = "the plan formed from the potentials has non-finite entries";
+    else if (!(row_err <= 1e-3 * sa))
+      why = "the plan formed from the potentials misses the row marginals (error " + std::to_string(row_err) + ")";
+    else if (res.status == Status::Converged &&
+             !(col_err <= opt.tol * (1 + 1e-6) + 64 * double(std::numeric_limits<S>::epsilon()) * sa))
+      why = "the plan formed from the potentials misses the column marginals by " + std::to_string(col_err) +
+            " > tol although the iterations met tol";
+    if (!why.empty()) {
+      res.status = Status::NumericalFailure;
+      st.note = why + ": the cost range / reg is beyond the precision of " + (sizeof(S) >= 8 ? "double" : "float") +
+                (st.note.empty() ? "" : "; " + st.note);
+    }
+  }
+
   char buf[200];
   std::snprintf(buf, sizeof buf, "%s after %d iterations (%s mode), marginal error %.3g",
                 std::string(to_string(res.status)).c_str(), res.iterations,

@@ -49,8 +49,12 @@ template <class Derived>
 double require_histogram(const char* function, const char* arg,
                          const Eigen::DenseBase<Derived>& x) {
   require_nonnegative_finite(function, arg, x);
-  const double s = double(x.sum());
+  double s = 0;  // summed in double: float weights near FLT_MAX must not overflow the test
+  for (Index i = 0; i < x.rows(); ++i)
+    for (Index j = 0; j < x.cols(); ++j) s += double(x(i, j));
   if (!(s > 0)) throw_invalid_arg(function, arg, "has zero total mass");
+  // Finite weights whose sum overflows (found by fuzzing) would pass every mass comparison.
+  if (!std::isfinite(s)) throw_invalid_arg(function, arg, "has a total mass that overflows a double");
   return s;
 }
 

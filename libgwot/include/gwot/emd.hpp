@@ -59,7 +59,9 @@ struct EmdResult {
   Index iterations = 0;              ///< simplex pivots
   Matrix<Scalar> plan;               ///< n x m (empty when options.dense_plan is false)
   std::vector<FlowEntry<Scalar>> flow;  ///< the non-zero entries of the plan (<= n + m - 1)
-  Vector<Scalar> u;                  ///< row duals: u_i + v_j <= M_ij, equality where T_ij > 0
+  /// Row duals: u_i + v_j <= M_ij, equality where T_ij > 0, up to the simplex's optimality
+  /// tolerance 1e-12 max|M| (with costs spanning 1 to 1e12, that is 1: docs/reliability.md).
+  Vector<Scalar> u;
   Vector<Scalar> v;                  ///< column duals
   double cost = 0.0;                 ///< <T, M>
   std::string message;  ///< human-readable summary of the run

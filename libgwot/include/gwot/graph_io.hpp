@@ -2,6 +2,7 @@
 // Part of the graph API (gwot/graph.hpp includes it).
 #pragma once
 
+#include <istream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -22,6 +23,10 @@ namespace gwot {
 /// non-finite value, or too few / too many entries.
 template <class Scalar = double>
 SparseMatrix<Scalar> read_matrix_market(const std::string& path);
+/// The same from a stream (text in memory, a decompressing stream, ...); `name` stands for the
+/// file in the messages.
+template <class Scalar = double>
+SparseMatrix<Scalar> read_matrix_market(std::istream& in, const std::string& name);
 
 /// The field of a Matrix Market file (real, integer or pattern).
 enum class MatrixMarketField { Real, Integer, Pattern };
@@ -49,6 +54,8 @@ void write_matrix_market(const std::string& path, const SparseMatrix<Scalar>& A,
 /// that node i of the clean graph became). Throws gwot::invalid_argument naming the file and
 /// line on error.
 std::vector<Index> read_index_file(const std::string& path);
+/// The same from a stream; `name` stands for the file in the messages.
+std::vector<Index> read_index_file(std::istream& in, const std::string& name);
 
 /// "real", "integer", "pattern".
 std::string_view to_string(MatrixMarketField f) noexcept;

@@ -1,0 +1,35 @@
+#!/bin/sh
+# Long fuzzing runs of the libFuzzer targets (tests/fuzz), for docs/reliability.md: each target
+# for RUNS executions or SECONDS seconds, whichever comes first, from its seed corpus, with the
+# inputs it finds kept in WORK/<target>/ (so a later run continues from them) and its log in
+# WORK/<target>.log. Needs the asan preset's build (scripts/build.sh asan).
+# Usage: scripts/fuzz.sh [--runs N] [--seconds S] [--work DIR] [TARGET...]   (default: all)
+set -eu
+cd "$(dirname "$0")/.."
+runs=10000000
+seconds=3600
+work=build/fuzz-work
+targets=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --runs) runs="$2"; shift 2 ;;
+    --seconds) seconds="$2"; shift 2 ;;
+    --work) work="$2"; shift 2 ;;
+    --*) echo "fuzz.sh: unknown option '$1'" >&2; exit 2 ;;
+    *) targets="$targets $1"; shift ;;
+  esac
+done
+[ -n "$targets" ] || targets="$(ls tests/fuzz/corpus)"
+mkdir -p "$work"
+for t in $targets; do
+  bin="build/asan/tests/fuzz/$t"
+  [ -x "$bin" ] || { echo "fuzz.sh: $bin not built (scripts/build.sh asan)" >&2; exit 1; }
+  mkdir -p "$work/$t"
+  echo "== $t: up to $runs runs or $seconds s"
+  status=0
+  (cd "$work" && ASAN_OPTIONS=detect_leaks=1 "$OLDPWD/$bin" -runs="$runs" -max_total_time="$seconds" -timeout=10 \
+     -rss_limit_mb=2560 -report_slow_units=1 -print_final_stats=1 "$t" "$OLDPWD/tests/fuzz/corpus/$t" \
+     >"$t.log" 2>&1) || status=$?
+  grep -E "^Done|stat::number_of_executed_units|stat::slowest_unit_time_sec|stat::peak_rss_mb|Slowest unit" "$work/$t.log" || true
+  [ "$status" -eq 0 ] || { echo "fuzz.sh: $t stopped with status $status (see $work/$t.log and crash-* in $work)"; exit "$status"; }
+done

@@ -1,0 +1,86 @@
+// The defects fuzzing found (docs/reliability.md, "What fuzzing found"), as plain unit tests, so
+// the GCC build checks them too: each case is the minimal form of a regression input of
+// tests/fuzz/corpus.
+#include <doctest/doctest.h>
+
+#include <limits>
+#include <sstream>
+
+#include "gwot/batched.hpp"
+#include "gwot/emd.hpp"
+#include "gwot/error.hpp"
+#include "gwot/gromov.hpp"
+#include "gwot/sinkhorn.hpp"
+#include "test_util.hpp"
+
+using gwot::Index;
+using gwot::Matrix;
+using gwot::Vector;
+using namespace gwot::testing;  // test_util.hpp's helpers
+
+TEST_CASE("fuzz regression: a float Sinkhorn beyond float's precision is a numerical failure, not converged") {
+  // Five rows, one column: the only plan is T = a. A cost of 1e12 at reg 10 leaves no digit of
+  // f_i - M_ij in float; the iterations met tol, the plan they gave did not.
+  Matrix<float> M(5, 1);
+  M << 2.52f, 1e12f, 1e-12f, 8.05f, 10.0f;
+  const Vector<float> a = Vector<float>::Constant(5, 0.2f), b = Vector<float>::Constant(1, 1.0f);
+  gwot::SinkhornOptions o;
+  o.method = gwot::SinkhornMethod::EpsilonScaling;
+  o.max_iter = 218;
+  const auto r = gwot::sinkhorn(a, b, M, 10.0f, o);
+  if (r.status != gwot::Status::NumericalFailure) {
+    // Whatever it reports, it must be true of its plan.
+    CHECK(r.plan.allFinite());
+    CHECK((r.plan.rowwise().sum() - a).cwiseAbs().maxCoeff() <= 1e-3f);
+    CHECK(std::abs(double(r.plan.sum()) - 1.0) <= r.marginal_error + 1e-3);
+  } else {
+    CHECK(contains(r.message, "beyond the precision of float"));
+  }
+  // In double the same problem is at double's limit (range / reg = 1e11): what it reports is
+  // true of its plan too.
+  o.max_iter = 5000;
+  const auto rd = gwot::sinkhorn(a.cast<double>().eval(), b.cast<double>().eval(), M.cast<double>().eval(), 10.0, o);
+  CHECK(rd.plan.allFinite());
+  const double col_err = std::abs(rd.plan.sum() - 1.0);
+  CHECK(col_err <= rd.marginal_error * (1 + 1e-9) + 1e-15);
+  if (rd.converged()) CHECK(col_err <= o.tol * 2);
+}
+
+TEST_CASE("fuzz regression: a tiny total mass keeps the plan's marginals (the start does not underflow)") {
+  const Matrix<double> C = Matrix<double>::Zero(1, 1);
+  const Vector<double> p = Vector<double>::Constant(1, 1e-300);
+  const auto r = gwot::gromov_wasserstein(C, C, p, p);
+  CHECK(r.plan(0, 0) == doctest::Approx(1e-300).epsilon(1e-12));
+  const auto e = gwot::entropic_gromov_wasserstein(C, C, p, p, 0.1);
+  CHECK(e.plan(0, 0) == doctest::Approx(1e-300).epsilon(1e-9));
+}
+
+TEST_CASE("fuzz regression: weights whose sum overflows are refused by name") {
+  const double big = std::numeric_limits<double>::max();
+  const Vector<double> a = (Vector<double>(3) << 0.5, big, big).finished();
+  const Vector<double> b = Vector<double>::Constant(2, 0.5);
+  CHECK(contains(message_of([&] { gwot::emd(a, b, Matrix<double>::Ones(3, 2)); }),
+                 "argument 'a' has a total mass that overflows a double"));
+  CHECK(contains(message_of([&] { gwot::sinkhorn(a, b, Matrix<double>::Ones(3, 2), 1.0); }), "overflows"));
+}
+
+TEST_CASE("fuzz regression: emd refuses costs whose potentials would overflow") {
+  Matrix<double> M = Matrix<double>::Ones(2, 2);
+  M(1, 0) = std::numeric_limits<double>::max();
+  const Vector<double> a = Vector<double>::Constant(2, 0.5);
+  CHECK(contains(message_of([&] { gwot::emd(a, a, M); }), "beyond 1e300 (the simplex's potentials would overflow)"));
+  M(1, 0) = 1e299;  // still allowed, and the duals are finite
+  const auto r = gwot::emd(a, a, M);
+  CHECK(r.u.allFinite());
+  CHECK(r.v.allFinite());
+}
+
+TEST_CASE("fuzz regression: batched GW refuses entries whose squares overflow the value") {
+  const double g[4] = {0, 5e299, 5e299, 0};
+  const double h[1] = {0};
+  const gwot::GraphBatch<double> s{g, 1, 2}, t{h, 1, 1};
+  CHECK(contains(message_of([&] { gwot::batched_gw_all_pairs(s, t); }), "its squares would overflow the GW value"));
+  const double ok[4] = {0, 1e6, 1e6, 0};
+  const auto r = gwot::batched_gw_all_pairs(gwot::GraphBatch<double>{ok, 1, 2}, t);
+  CHECK(std::isfinite(r.values[0]));
+}
