@@ -13,5 +13,5 @@ echo "== build (asan preset: clang, AddressSanitizer + UndefinedBehaviorSanitize
 scripts/build.sh asan
 echo "== library tests and fuzz smoke runs under ASan + UBSan =="
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build/asan --output-on-failure
+  ctest --test-dir build/asan --output-on-failure -j 2
 echo "== all tests passed in $(( $(date +%s) - start )) s =="

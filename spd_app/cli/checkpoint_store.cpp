@@ -137,20 +137,27 @@ void CheckpointStore::save(long long step, const CheckpointBlobs& blobs) {
       throw std::invalid_argument("CheckpointStore::save: invalid blob name '" + name +
                                   "' (letters, digits, _ - . ; not starting with '.'; not MANIFEST)");
   fs::create_directories(dir_);
-  for (const auto& entry : fs::directory_iterator(dir_))
-    if (is_own_temporary(entry.path().filename().string())) fs::remove_all(entry.path());
+  remove_temporaries();
 
   const std::string pid = std::to_string(static_cast<long>(::getpid()));
   const fs::path tmp = dir_ / (".tmp-" + step_name(step) + "-" + pid);
   fs::create_directory(tmp);
-  std::string manifest = std::string(kMagic) + "\nstep " + std::to_string(step) + "\n";
-  for (const auto& [name, bytes] : blobs) {
-    write_file_synced(tmp / name, bytes);
-    manifest += "blob " + name + " " + std::to_string(bytes.size()) + " " + hex(fnv1a(bytes)) + "\n";
+  try {
+    std::string manifest = std::string(kMagic) + "\nstep " + std::to_string(step) + "\n";
+    for (const auto& [name, bytes] : blobs) {
+      write_file_synced(tmp / name, bytes);
+      manifest += "blob " + name + " " + std::to_string(bytes.size()) + " " + hex(fnv1a(bytes)) + "\n";
+    }
+    manifest += "end\n";
+    write_file_synced(tmp / kManifest, manifest);
+    fsync_directory(tmp);
+  } catch (...) {
+    // A failed write (a full disk: ENOSPC) leaves the older checkpoints as they were; the
+    // partial one is removed so that it gives its space back (docs/reliability.md).
+    std::error_code ignored;
+    fs::remove_all(tmp, ignored);
+    throw;
   }
-  manifest += "end\n";
-  write_file_synced(tmp / kManifest, manifest);
-  fsync_directory(tmp);
 
   const fs::path final_dir = dir_ / step_name(step);
   std::error_code ec;
@@ -176,6 +183,13 @@ void CheckpointStore::save(long long step, const CheckpointBlobs& blobs) {
   std::vector<long long> all = steps();
   for (std::size_t i = 0; i + static_cast<std::size_t>(keep_) < all.size(); ++i)
     fs::remove_all(dir_ / step_name(all[i]));
+}
+
+void CheckpointStore::remove_temporaries() const {
+  std::error_code ec;
+  if (!fs::is_directory(dir_, ec)) return;
+  for (const auto& entry : fs::directory_iterator(dir_))
+    if (is_own_temporary(entry.path().filename().string())) fs::remove_all(entry.path());
 }
 
 std::vector<long long> CheckpointStore::steps() const {

@@ -30,6 +30,9 @@ class CheckpointStore {
   // previous checkpoints intact. Throws std::invalid_argument for a bad step or blob name,
   // std::runtime_error for an I/O failure.
   void save(long long step, const CheckpointBlobs& blobs);
+  // Removes what interrupted saves left (partial builds, replaced checkpoints not yet deleted);
+  // save() does it too. For a resume that saves nothing (the run had finished).
+  void remove_temporaries() const;
   // The newest complete checkpoint's step; a save interrupted by a crash is ignored.
   std::optional<long long> latest() const;
   // Steps of the complete checkpoints, ascending.

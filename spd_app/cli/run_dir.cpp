@@ -118,6 +118,27 @@ RunDirectory RunDirectory::create(const fs::path& dir, const AppConfig& config, 
   return run;
 }
 
+namespace {
+
+// The temporaries of write_file_atomic (".<name>.tmp-<pid>") that a killed process left in the
+// run directory or its models/ (found by scripts/kill-resume-random.py): with the lock held no
+// other process writes there, so they are removed on resume (the checkpoint store's own, too).
+void remove_stale_temporaries(const fs::path& dir) {
+  for (const fs::path& d : {dir, dir / "models"}) {
+    std::error_code ec;
+    if (!fs::is_directory(d, ec)) continue;
+    for (const auto& entry : fs::directory_iterator(d, ec)) {
+      const std::string name = entry.path().filename().string();
+      const std::size_t at = name.rfind(".tmp-");
+      if (name.size() > 1 && name[0] == '.' && at != std::string::npos && at + 5 < name.size() &&
+          name.find_first_not_of("0123456789", at + 5) == std::string::npos && entry.is_regular_file(ec))
+        fs::remove(entry.path(), ec);
+    }
+  }
+}
+
+}  // namespace
+
 RunDirectory RunDirectory::open(const fs::path& dir, const AppConfig& config, bool log_to_stderr) {
   require_valid(config);
   std::error_code ec;
@@ -125,9 +146,11 @@ RunDirectory RunDirectory::open(const fs::path& dir, const AppConfig& config, bo
   if (!fs::is_regular_file(dir / "config.toml", ec))
     throw UsageError("--resume: '" + dir.string() + "' is not a run directory (no config.toml)");
   RunDirectory run(dir, take_lock(dir));
+  remove_stale_temporaries(dir);
   const AppConfig stored = resolve_config(read_config_file(run.config_path()));
   const std::vector<std::string> changed = config_differences(stored, config);
   run.open_members(config, log_to_stderr);
+  run.checkpoints().remove_temporaries();
   run.log().log("resuming run in " + fs::absolute(dir).string());
   if (!changed.empty()) {
     std::string what;

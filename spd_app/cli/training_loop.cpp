@@ -131,7 +131,11 @@ int run_training_loop(const AppConfig& config, const std::filesystem::path& run_
       restored = true;
     }
   }
-  if (restored && task.t_env() >= run.t_max) {
+  // A checkpoint at t_max is either the closing one (closing row written) or the one the loop
+  // saves on reaching t_max, before the closing test and row: a run killed between the two
+  // (found by scripts/kill-resume-random.py) still has its closing steps to do, below.
+  const bool closing_done = st.last_row_t == task.t_env() && !(task.closes_with_test() && task.test_due());
+  if (restored && task.t_env() >= run.t_max && closing_done) {
     log.log("the run already reached run.t_max = " + std::to_string(run.t_max) + " (t_env " +
             std::to_string(task.t_env()) + "); extend it with run.t_max=<more>");
     std::error_code ec;  // runs from before models/ was written get it from their last checkpoint

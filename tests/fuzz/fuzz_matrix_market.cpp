@@ -11,8 +11,9 @@
 namespace {
 
 // A well-formed size line may declare an empty matrix of up to 2^31 - 1 rows; reading it then
-// takes memory in proportion (offsets, legitimately). Such inputs are skipped so that the
-// fuzzer's memory limit reports real waste, not a valid huge matrix.
+// takes memory and time in proportion (offsets, legitimately: 10 x 1000010 took about 1 s under
+// ASan in the first long run). Such inputs are skipped so that the fuzzer's memory and time
+// limits report real waste, not a valid large matrix.
 bool declares_huge(const std::string& text) {
   std::istringstream in(text);
   std::string line;
@@ -21,7 +22,7 @@ bool declares_huge(const std::string& text) {
     if (banner) { banner = false; continue; }
     if (line.empty() || line[0] == '%') continue;
     long long r = 0, c = 0;
-    return std::sscanf(line.c_str(), "%lld %lld", &r, &c) == 2 && (r > 2000000 || c > 2000000);
+    return std::sscanf(line.c_str(), "%lld %lld", &r, &c) == 2 && (r > 100000 || c > 100000);
   }
   return false;
 }
