@@ -8,7 +8,7 @@ start=$(date +%s)
 echo "== build (ci preset: -Werror) =="
 scripts/build.sh ci
 echo "== tests =="
-ctest --test-dir build/ci --output-on-failure
+ctest --test-dir build/ci --output-on-failure -j 2
 echo "== build (asan preset: clang, AddressSanitizer + UndefinedBehaviorSanitizer, fuzz targets) =="
 scripts/build.sh asan
 echo "== library tests and fuzz smoke runs under ASan + UBSan =="

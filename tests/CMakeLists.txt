@@ -22,7 +22,14 @@ target_link_libraries(gwot_tests PRIVATE gwot::gwot doctest::doctest gwot_build_
 gwot_unity_build(gwot_tests 5)
 # The library's internal test hooks (libgwot/src/*_test_hooks.hpp), not installed.
 target_include_directories(gwot_tests PRIVATE ${PROJECT_SOURCE_DIR}/libgwot/src)
-add_test(NAME gwot_tests COMMAND gwot_tests "--test-case-exclude=yeast PPI*")
+if(GWOT_SANITIZE)
+  # Under the sanitizers the library tests take about two minutes: two halves (doctest's
+  # --first / --last over the filtered list) let `ctest -j 2` keep both cores busy.
+  add_test(NAME gwot_tests_1 COMMAND gwot_tests "--test-case-exclude=yeast PPI*" --last=74)
+  add_test(NAME gwot_tests_2 COMMAND gwot_tests "--test-case-exclude=yeast PPI*" --first=75)
+else()
+  add_test(NAME gwot_tests COMMAND gwot_tests "--test-case-exclude=yeast PPI*")
+endif()
 
 # The yeast PPI data test, its own CTest entry so that missing data shows as "Skipped" in
 # CTest's summary (and fails under CI=true, where the data is meant to be). The directory is

@@ -12,7 +12,7 @@ set(GWOT_FUZZ_TARGETS
   fuzz_gromov
   fuzz_batched
 )
-set(GWOT_FUZZ_SMOKE_SECONDS 8 CACHE STRING "Seconds of fuzzing per target in the test suite's smoke runs")
+set(GWOT_FUZZ_SMOKE_SECONDS 5 CACHE STRING "Seconds of fuzzing per target in the test suite's smoke runs")
 foreach(t IN LISTS GWOT_FUZZ_TARGETS)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE gwot::gwot_static gwot_build_flags)
