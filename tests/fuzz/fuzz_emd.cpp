@@ -32,7 +32,12 @@ void run_emd(FuzzedDataProvider& in) {
                        "emd: optimal plan with row marginals off");
     const double cost = (r.plan.array() * M.array()).sum();
     const double scale = 1.0 + M.cwiseAbs().maxCoeff() * mass;
-    gwot_fuzz::require(std::abs(cost - r.cost) <= 1e-9 * scale, "emd: reported cost is not <T, M>");
+    // Masses and costs whose products overflow (1e300 x 1e12) have no finite cost to compare.
+    if (!std::isfinite(scale) || !std::isfinite(cost)) return;
+    gwot_fuzz::require(std::abs(cost - r.cost) <= 1e-9 * scale, "emd: reported cost is not <T, M>", [&] {
+      dump();
+      std::fprintf(stderr, "cost %.17g reported %.17g\n", cost, r.cost);
+    });
     // The simplex stops when no reduced cost is below -1e-12 max|M| (emd.hpp): the duals are
     // feasible to that, plus rounding.
     const double tol = 1e-12 * M.cwiseAbs().maxCoeff();
