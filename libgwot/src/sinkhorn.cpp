@@ -354,7 +354,7 @@ SinkhornResult<S> sinkhorn_unchecked(const S* a, const S* b, double sa, MatrixCR
     plan_out->swap(K);  // log mode: the kernel scratch is free, reuse its pages for the plan
   }
   const bool with_cost = !workspace || workspace->transport_cost;
-  const detail::PlanSummary sum =
+  const detail::PlanSummary<S> sum =
       from_kernel ? detail::form_plan_kernel(M, plan_out ? *plan_out : K, st.u, st.v, res.log_u, res.log_v,
                                              plan_out, P.threads, with_cost)
                   : detail::form_plan(M, reg, res.log_u, res.log_v, plan_out, P.threads, with_cost);
@@ -367,15 +367,14 @@ SinkhornResult<S> sinkhorn_unchecked(const S* a, const S* b, double sa, MatrixCR
   // every digit), the potentials can meet tol while the plan they give is off (found by
   // fuzzing, docs/reliability.md). So the reported error is that of the formed plan when it is
   // larger; a plan that is non-finite, misses the rows by more than 1e-3 of the mass, or
-  // (converged) misses tol beyond rounding is a numerical failure. One pass over the plan.
-  if (plan_out && plan_out->size() == n * m && res.status != Status::NumericalFailure) {
-    const Matrix<S>& T = *plan_out;
-    const Vector<S> rows = T.rowwise().sum(), cols = T.colwise().sum().transpose();
-    const double row_err = marginal_error<S>(rows, Eigen::Map<const Vector<S>>(a, n), opt.norm);
-    const double col_err = marginal_error<S>(cols, Eigen::Map<const Vector<S>>(b, m), opt.norm);
+  // (converged) misses tol beyond rounding is a numerical failure. The sums come from the
+  // pass that formed the plan; entries are exp(.) >= 0, so a non-finite entry shows in its row.
+  if (sum.rows.size() == n && res.status != Status::NumericalFailure) {
+    const double row_err = marginal_error<S>(sum.rows, Eigen::Map<const Vector<S>>(a, n), opt.norm);
+    const double col_err = marginal_error<S>(sum.cols, Eigen::Map<const Vector<S>>(b, m), opt.norm);
     if (col_err > res.marginal_error || !std::isfinite(col_err)) res.marginal_error = col_err;
     std::string why;
-    if (!T.allFinite()) why = "the plan formed from the potentials has non-finite entries";
+    if (!sum.rows.allFinite()) why = "the plan formed from the potentials has non-finite entries";
     else if (!(row_err <= 1e-3 * sa))
       why = "the plan formed from the potentials misses the row marginals (error " + std::to_string(row_err) + ")";
     else if (res.status == Status::Converged &&

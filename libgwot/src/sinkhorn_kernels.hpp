@@ -244,28 +244,34 @@ void log_exact_column_update(const MatrixCRef<S>& M, S inv_reg, const Vector<S>&
     lv[j] = std::isinf(log_b[j]) ? ninf : log_b[j] - (cmax[j] + std::log(csum[j]));
 }
 
+template <class S>
 struct PlanSummary {
   double transport_cost = 0;  // <T, M>
   double potential_term = 0;  // sum_i r_i log_u_i + sum_j c_j log_v_j (= sum T log T + <T,M>/reg)
+  Vector<S> rows;             // the plan's row sums (NaN / inf where a row has such entries)
+  Vector<S> cols;             // its column sums over the rows of positive finite or inf sum
 };
 
 /// Fills *plan (when not null) row by row with row(i, t) (t: length-m scratch, zero for an
 /// empty row) and returns the plan's summary; the single loop behind both plan builders.
 template <class S, class RowFn>
-PlanSummary summarise_plan(const MatrixCRef<S>& M, const Vector<S>& lu, const Vector<S>& lv, Matrix<S>* plan,
+PlanSummary<S> summarise_plan(const MatrixCRef<S>& M, const Vector<S>& lu, const Vector<S>& lv, Matrix<S>* plan,
                            int threads, bool with_cost, RowFn&& row) {
   const Index n = M.rows(), m = M.cols();
   ColumnAccumulator<S> acc(m, threads);
   LogRowScratch<S> scratch(m, threads);
   acc.fill(S(0));
   std::vector<double> cost(std::size_t(std::max(threads, 1)), 0.0), rowterm(cost.size(), 0.0);
+  PlanSummary<S> s;
+  s.rows.resize(n);
   for_row_blocks(n, threads, [&](Index b, Index e, int th) {
     auto& loc = acc.buf[std::size_t(th)];
     auto& t = scratch.buf[std::size_t(th)];
     double c = 0, rt = 0;
     for (Index i = b; i < e; ++i) {
       row(i, t);
-      const double r = double(t.sum());
+      s.rows[i] = t.sum();
+      const double r = double(s.rows[i]);
       if (r > 0) {
         rt += r * double(lu[i]);
         if (with_cost) c += double((t * M.row(i).transpose().array()).sum());
@@ -276,22 +282,20 @@ PlanSummary summarise_plan(const MatrixCRef<S>& M, const Vector<S>& lu, const Ve
     cost[std::size_t(th)] = c;
     rowterm[std::size_t(th)] = rt;
   });
-  Vector<S> colsum;
-  acc.sum_into(colsum);
-  PlanSummary s;
+  acc.sum_into(s.cols);
   if (!with_cost) s.transport_cost = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t t = 0; t < cost.size(); ++t) {
     if (with_cost) s.transport_cost += cost[t];
     s.potential_term += rowterm[t];
   }
   for (Index j = 0; j < m; ++j)
-    if (colsum[j] > 0) s.potential_term += double(colsum[j]) * double(lv[j]);
+    if (s.cols[j] > 0) s.potential_term += double(s.cols[j]) * double(lv[j]);
   return s;
 }
 
 /// Forms T = exp(lu_i + lv_j - M_ij / reg) (into *plan when not null) and its summary.
 template <class S>
-PlanSummary form_plan(const MatrixCRef<S>& M, S reg, const Vector<S>& lu, const Vector<S>& lv,
+PlanSummary<S> form_plan(const MatrixCRef<S>& M, S reg, const Vector<S>& lu, const Vector<S>& lv,
                       Matrix<S>* plan, int threads, bool with_cost = true) {
   const S inv_reg = S(1) / reg;
   const S ninf = -std::numeric_limits<S>::infinity();
@@ -311,7 +315,7 @@ PlanSummary form_plan(const MatrixCRef<S>& M, S reg, const Vector<S>& lu, const 
 /// Kernel-mode plan T = diag(u) K diag(v) and its summary. K may alias *plan (scaled in place:
 /// each row is read into the scratch before it is written).
 template <class S>
-PlanSummary form_plan_kernel(const MatrixCRef<S>& M, const Matrix<S>& K, const Vector<S>& u, const Vector<S>& v,
+PlanSummary<S> form_plan_kernel(const MatrixCRef<S>& M, const Matrix<S>& K, const Vector<S>& u, const Vector<S>& v,
                              const Vector<S>& lu, const Vector<S>& lv, Matrix<S>* plan, int threads,
                              bool with_cost = true) {
   if (plan && plan != &K) plan->resize(M.rows(), M.cols());

@@ -14,6 +14,8 @@ namespace spd::cli {
 
 namespace {
 
+constexpr std::string_view kTemporaryTag = ".tmp-";
+
 [[noreturn]] void fail(const std::string& what, const std::filesystem::path& path, int error) {
   throw std::runtime_error("cannot " + what + " '" + path.string() + "': " + std::strerror(error));
 }
@@ -50,15 +52,25 @@ void write_and_sync(const std::filesystem::path& path, std::string_view bytes) {
 
 void write_file_synced(const std::filesystem::path& path, std::string_view bytes) { write_and_sync(path, bytes); }
 
+std::filesystem::path temporary_path(const std::filesystem::path& path) {
+  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  std::string name = ".";
+  name += path.filename().string();
+  name += kTemporaryTag;
+  name += std::to_string(static_cast<long>(::getpid()));
+  return dir / name;
+}
+
+bool is_temporary_name(std::string_view name) {
+  const std::size_t at = name.rfind(kTemporaryTag);
+  const std::size_t digits = at == std::string_view::npos ? 0 : at + kTemporaryTag.size();
+  return name.size() > 1 && name[0] == '.' && at != std::string_view::npos && at > 1 && digits < name.size() &&
+         name.find_first_not_of("0123456789", digits) == std::string_view::npos;
+}
+
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  // Same directory, so the rename cannot cross file systems; the pid keeps two processes
-  // writing the same file from sharing a temporary.
-  std::string tmp_name = ".";
-  tmp_name += path.filename().string();
-  tmp_name += ".tmp-";
-  tmp_name += std::to_string(static_cast<long>(::getpid()));
-  const std::filesystem::path tmp = dir / tmp_name;
+  const std::filesystem::path tmp = temporary_path(path);
   try {
     write_and_sync(tmp, bytes);
   } catch (...) {

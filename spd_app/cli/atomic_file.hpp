@@ -6,6 +6,12 @@
 
 namespace spd::cli {
 
+// The temporary that write_file_atomic writes before the rename: ".<name>.tmp-<pid>" beside
+// path (same directory, so the rename cannot cross file systems; the pid keeps two processes
+// writing the same file apart). Also for writers that produce the file by other means.
+std::filesystem::path temporary_path(const std::filesystem::path& path);
+// Whether a file name has temporary_path's form: what a killed writer leaves behind.
+bool is_temporary_name(std::string_view filename);
 // Writes a temporary file in path's directory, fsyncs it, renames it over path and fsyncs the
 // directory. Throws std::runtime_error naming the path and the system error.
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);

@@ -408,7 +408,7 @@ PlotReport plot_runs(const PlotRequest& request) {
     return report;
   }
   // Convert into a temporary and rename, so a failing converter leaves no half-written PNG.
-  const fs::path tmp = png.parent_path() / ("." + png.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  const fs::path tmp = temporary_path(png);
   const int status = run_program({converter->string(), "-f", "png", "-o", tmp.string(), report.svg.string()});
   if (status == 0 && fs::exists(tmp, ec)) {
     fs::rename(tmp, png);

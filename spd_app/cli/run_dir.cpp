@@ -120,20 +120,15 @@ RunDirectory RunDirectory::create(const fs::path& dir, const AppConfig& config, 
 
 namespace {
 
-// The temporaries of write_file_atomic (".<name>.tmp-<pid>") that a killed process left in the
-// run directory or its models/ (found by scripts/kill-resume-random.py): with the lock held no
-// other process writes there, so they are removed on resume (the checkpoint store's own, too).
+// The temporaries of write_file_atomic that a killed process left in the run directory or its
+// models/ (found by scripts/kill-resume-random.py): with the lock held no other process writes
+// there, so they are removed on resume (the checkpoint store's own, too).
 void remove_stale_temporaries(const fs::path& dir) {
   for (const fs::path& d : {dir, dir / "models"}) {
     std::error_code ec;
     if (!fs::is_directory(d, ec)) continue;
-    for (const auto& entry : fs::directory_iterator(d, ec)) {
-      const std::string name = entry.path().filename().string();
-      const std::size_t at = name.rfind(".tmp-");
-      if (name.size() > 1 && name[0] == '.' && at != std::string::npos && at + 5 < name.size() &&
-          name.find_first_not_of("0123456789", at + 5) == std::string::npos && entry.is_regular_file(ec))
-        fs::remove(entry.path(), ec);
-    }
+    for (const auto& entry : fs::directory_iterator(d, ec))
+      if (is_temporary_name(entry.path().filename().string()) && entry.is_regular_file(ec)) fs::remove(entry.path(), ec);
   }
 }
 

@@ -108,4 +108,16 @@ inline void check_same_outputs(const std::filesystem::path& a, const std::filesy
   }
 }
 
+// A small `spd_app train` run on mpe_tag (seconds) writing to run_dir, with overrides appended
+// (a later key=value wins): the run the train end-to-end tests share.
+inline std::vector<std::string> small_train_run(const std::filesystem::path& run_dir,
+                                                std::vector<std::string> overrides = {}) {
+  std::vector<std::string> a = {"train", "--env", "mpe_tag", "--run-dir", run_dir.string(), "run.t_max=24000",
+                                "run.checkpoint_interval=2000", "run.test_interval=4000", "run.test_nepisode=4",
+                                "run.log_interval=2000", "run.threads=1", "qmix.rnn_hidden_dim=16",
+                                "qmix.batch_size=8", "qmix.buffer_size=200", "qmix.epsilon_anneal_time=10000"};
+  a.insert(a.end(), overrides.begin(), overrides.end());
+  return a;
+}
+
 }  // namespace spd::test

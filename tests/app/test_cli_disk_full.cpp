@@ -18,15 +18,9 @@ using namespace spd::test;  // the tests' own helpers (temp_dir.hpp, kill_resume
 
 namespace {
 
-const std::vector<std::string> kTrain = {
-    "train", "--env", "mpe_tag", "run.t_max=8000", "run.checkpoint_interval=2000", "run.test_interval=4000",
-    "run.test_nepisode=2", "run.log_interval=2000", "run.threads=1", "qmix.rnn_hidden_dim=16",
-    "qmix.batch_size=8", "qmix.buffer_size=200"};
-
+// Shorter than the train tests' run: the 5 MB disk fills during one of its checkpoints.
 std::vector<std::string> in_dir(const fs::path& dir) {
-  std::vector<std::string> a = kTrain;
-  a.insert(a.begin() + 1, {"--run-dir", dir.string()});
-  return a;
+  return small_train_run(dir, {"run.t_max=8000", "run.test_nepisode=2"});
 }
 
 bool shell(const std::string& command) { return std::system((command + " >/dev/null 2>&1").c_str()) == 0; }

@@ -13,18 +13,10 @@ using namespace spd::test;  // the tests' own helpers (temp_dir.hpp, kill_resume
 
 namespace {
 
-const std::vector<std::string> kRun = {
-    "train", "--env", "mpe_tag", "run.t_max=24000", "run.checkpoint_interval=2000", "run.test_interval=4000",
-    "run.test_nepisode=4", "run.log_interval=2000", "run.threads=1", "qmix.rnn_hidden_dim=16",
-    "qmix.batch_size=8", "qmix.buffer_size=200", "qmix.epsilon_anneal_time=10000"};
-
 int run(std::vector<std::string> args, const fs::path& log) { return spd::test::run_app(std::move(args), log); }
 
 std::vector<std::string> with_dir(const fs::path& dir, std::vector<std::string> extra = {}) {
-  std::vector<std::string> a = kRun;
-  a.insert(a.begin() + 3, {"--run-dir", dir.string()});
-  a.insert(a.end(), extra.begin(), extra.end());
-  return a;
+  return small_train_run(dir, std::move(extra));
 }
 
 }  // namespace
