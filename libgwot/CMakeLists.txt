@@ -16,6 +16,7 @@ set(GWOT_SOURCES
   src/gromov_inputs.cpp
   src/gromov_loss.cpp
   src/gromov_objective.cpp
+  src/low_rank_factor.cpp
   src/gromov_options.cpp
   src/gromov_cg.cpp
   src/gromov_entropic.cpp
