@@ -326,6 +326,76 @@ TEST_CASE("per-problem relative-change tests: num <= tol (den + 1e-10) decides l
   check(float(0));
 }
 
+TEST_CASE("batch-wide relative-change test: decides exactly as the ratio compared in double") {
+  auto check = [](auto zero) {
+    using S = decltype(zero);
+    // What the sweep-by-sweep loop computed: the ratio in S, compared with tol in double; NaN
+    // never counts as above.
+    auto by_division = [](S num, S den, double tol) { return double(S(num / (den + S(1e-10)))) > tol; };
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> E(-14.0, 3.0);
+    std::uniform_int_distribution<int> ulps(-3, 3);
+    int disagree = 0, near = 0;
+    for (double tol : {0.0, 1e-3, 1e-8, 0.1, 1.0 / 3.0, 1e-300}) {
+      for (int k = 0; k < 20000; ++k) {
+        const S den = S(std::pow(10.0, E(rng)));
+        // half the cases within a few ulps of the threshold, where only the division can tell
+        S num = S(std::pow(10.0, E(rng)));
+        if (k % 2) {
+          num = S(S(tol) * (den + S(1e-10)));
+          for (int u = ulps(rng); u != 0; u += u > 0 ? -1 : 1)
+            num = std::nextafter(num, u > 0 ? std::numeric_limits<S>::infinity() : S(0));
+          ++near;
+        }
+        if (gwot::detail::batched_ratio_above(num, den, tol) != by_division(num, den, tol)) ++disagree;
+      }
+    }
+    CHECK(near > 0);
+    CHECK(disagree == 0);
+    const S inf = std::numeric_limits<S>::infinity(), nan = std::numeric_limits<S>::quiet_NaN();
+    const S big = std::numeric_limits<S>::max(), tiny = std::numeric_limits<S>::denorm_min();
+    for (S num : {S(0), S(1), nan, inf, big, tiny, S(1e-13), S(2e-13)})
+      for (S den : {S(0), S(1), nan, inf, big, tiny, -S(1)})
+        for (double tol : {0.0, 1e-3, 1e300})
+          CHECK(gwot::detail::batched_ratio_above(num, den, tol) == by_division(num, den, tol));
+  };
+  check(double(0));
+  check(float(0));
+}
+
+TEST_CASE("batch-wide mode when the batch's sweep count changes between outer steps (redone and continued steps)") {
+  // The batch-wide loop guesses each outer step's sweep count from the previous one; here
+  // tolerances between 1e-1 and 1e-4 and caps of 3 to 60 sweeps make the count vary, so steps
+  // are redone (fewer sweeps than guessed) and continued (more). The scalar reference is the
+  // sweep-by-sweep loop itself.
+  const Index n = 4, m = 3, ns = 6, nt = 7;
+  const auto gs = random_graphs(ns, n, 21), gt = random_graphs(nt, m, 22);
+  std::vector<RefProblem> P;
+  for (Index s = 0; s < ns; ++s)
+    for (Index t = 0; t < nt; ++t) P.push_back({gs.data() + s * n * n, gt.data() + t * m * m});
+  for (double inner_tol : {1e-1, 1e-2, 1e-4})
+    for (int inner_iter : {3, 17, 60}) {
+      CAPTURE(inner_tol);
+      CAPTURE(inner_iter);
+      auto o = reference_options();
+      o.inner_tol = inner_tol;
+      o.inner_iter = inner_iter;
+      o.outer_tol = 1e-6;
+      o.outer_iter = 40;
+      const auto ref = reference_batch(P, n, m, o);
+      const auto r = gwot::batched_gw_all_pairs(GraphBatch<double>{gs.data(), ns, n}, GraphBatch<double>{gt.data(), nt, m}, o);
+      for (std::size_t k = 0; k < ref.size(); ++k) CHECK(r.values[Index(k)] == doctest::Approx(ref[k]).epsilon(1e-9).scale(1e-9));
+      // and with 1 and 2 threads alike, bit for bit
+      o.parallel_min_problems = 0;
+      o.num_threads = 1;
+      const auto r1 = gwot::batched_gw_all_pairs(GraphBatch<double>{gs.data(), ns, n}, GraphBatch<double>{gt.data(), nt, m}, o);
+      o.num_threads = 2;
+      const auto r2 = gwot::batched_gw_all_pairs(GraphBatch<double>{gs.data(), ns, n}, GraphBatch<double>{gt.data(), nt, m}, o);
+      CHECK((r1.values.array() == r2.values.array()).all());
+      CHECK((r1.outer_iterations.array() == r2.outer_iterations.array()).all());
+    }
+}
+
 #if defined(__SSE2__)
 TEST_CASE("per-problem mode flushes subnormals on its own threads only and restores their mode") {
   const Index n = 4, count = 24;

@@ -76,6 +76,15 @@ static int tolerance_test_impl(S num, S den, S tol) {
 }
 int batched_tolerance_test(double num, double den, double tol) { return tolerance_test_impl(num, den, tol); }
 int batched_tolerance_test(float num, float den, float tol) { return tolerance_test_impl(num, den, tol); }
+// The batch-wide loop's exact tolerance test (batched_test_hooks.hpp).
+template <class S>
+static bool ratio_above_impl(S num, S den, double tol) {
+  using V = typename SimdTypes<S>::V;
+  const auto [t, next] = tolerance_threshold<V>(tol);
+  return ratio_above(splat<V>(num), splat<V>(den), t, next, 1u) != 0;
+}
+bool batched_ratio_above(double num, double den, double tol) { return ratio_above_impl(num, den, tol); }
+bool batched_ratio_above(float num, float den, double tol) { return ratio_above_impl(num, den, tol); }
 }  // namespace detail
 
 namespace {
@@ -241,7 +250,20 @@ void run_per_problem(const Problems<S>& P, const BatchedGWOptions& o, int thread
   }
 }
 
-// Batch-wide stopping: all blocks advance together and stop when every problem is done.
+// Batch-wide stopping: every problem runs the batch's number of sweeps and outer steps, which
+// stop when every problem is done (the reference's loops). The number of sweeps of an outer
+// step is known only once all blocks have swept, so a block cannot simply run them alone; but
+// a block's lanes do not depend on the other blocks. So each outer step is one pass in which
+// every block, in cache, forms its kernel, runs `guess` sweeps (the previous step's count; the
+// cap at first) recording after each sweep whether any problem still changes by more than
+// inner_tol, and updates its plan; the batch's count S* is then read from those records.
+// When S* = guess (on the reference's MPE workload every step runs to the cap) that is all;
+// otherwise the blocks continue to the cap and/or redo the step from a = 1/n with S* sweeps
+// (the kernel and the old plan, kept in L, are still there). Every lane runs exactly the
+// operations of the sweep-by-sweep schedule, and the tolerance tests decide exactly as the
+// ratio's (ratio_above), so the values are the same bit for bit; what changes is the passes
+// over all blocks (about 20 MB at K = 9: inner_iter + 2 per outer step before, 1 now, with the
+// next blocks prefetched) and the sweeps of 4 blocks interleaved (docs/benchmarks.md).
 template <bool Reference, class S, int N, int M>
 void run_batch_wide(const Problems<S>& P, const BatchedGWOptions& o, int threads, BatchedGWResult<S>& res,
                     std::vector<char>& fallback, double& flops, Index& converged) {
@@ -251,65 +273,121 @@ void run_batch_wide(const Problems<S>& P, const BatchedGWOptions& o, int threads
   const Index nblocks = (P.count + W - 1) / W;
   const FlopModel fm(n, m, W);
   using Lane = typename Blk::Lane;
-  // The largest relative change over the valid lanes (NaN lanes do not count).
-  auto worst_of = [](const Blk& B) {
-    const Lane e = relative(B.num, B.den);
-    double w = 0;
-    for (int l = 0; l < W; ++l)
-      if (((B.valid >> l) & 1u) && double(e[l]) > w) w = double(e[l]);
-    return w;
+  // Whether a valid lane's relative change exceeds tol (NaN lanes do not count), decided as the
+  // ratio compared with tol in double would be (tolerance_threshold, ratio_above).
+  // (Not structured bindings: the pass lambda captures them, which clang 14 refuses.)
+  const std::pair<Lane, Lane> inner_th = tolerance_threshold<Lane>(o.inner_tol);
+  const std::pair<Lane, Lane> outer_th = tolerance_threshold<Lane>(o.outer_tol);
+  const Lane inner_t = inner_th.first, inner_next = inner_th.second;
+  const Lane outer_t = outer_th.first, outer_next = outer_th.second;
+  auto above = [](const Blk& B, const Lane& t, const Lane& next) -> bool {
+    return ratio_above(B.num, B.den, t, next, B.valid) != 0;
   };
   std::vector<Blk> blocks(static_cast<std::size_t>(nblocks));
   for (Index blk = 0; blk < nblocks; ++blk) {
     blocks[std::size_t(blk)].resize(n, m);
     load(blocks[std::size_t(blk)], P, blk * W);
   }
-  int it = 0;
-  bool outer_done = false;
-  // Each step's threads flush subnormals (FlushSubnormals): the problems that have converged keep
-  // iterating until the last one has, and their plans decay through the subnormal range.
-  for (; it < o.outer_iter && !outer_done; ++it) {
+  const int cap = std::max(o.inner_iter, 0);
+  // Per thread: whether any of its problems changed by more than the tolerance in each sweep
+  // (inner_tol) and in the plan update (outer_tol, at [cap]); padded to whole cache lines so
+  // that the threads do not share one.
+  const std::size_t stride = (std::size_t(cap) + 1 + 63) / 64 * 64;
+  std::vector<unsigned char> exceeded(stride * std::size_t(std::max(threads, 1)));
+  // One pass over the blocks: begin the outer step (Fresh: node cost, kernel, T0 kept in L;
+  // Redo: the same step again from a = 1/n; Continue: where the sweeps stopped), sweeps
+  // [from, to), then the plan update against T0.
+  enum class Begin { Fresh, Redo, Continue };
+  auto pass = [&](Begin begin, int from, int to) {
+    std::fill(exceeded.begin(), exceeded.end(), static_cast<unsigned char>(0));
 #pragma omp parallel num_threads(threads)
     {
       const FlushSubnormals ftz;
-#pragma omp for schedule(static)
-      for (Index blk = 0; blk < nblocks; ++blk) {
-        auto& B = blocks[std::size_t(blk)];
-        node_cost(B);
-        kernel(B, o, all_lanes<S>(), false);
-        for (auto& x : B.a) x = splat<Lane>(S(1) / S(n));
-        sum_a(B);
-      }
-    }
-    flops += double(nblocks) * (fm.cost + fm.kern);
-    for (int s = 0; s < o.inner_iter; ++s) {
-      double worst = 0;
-#pragma omp parallel num_threads(threads) reduction(max : worst)
-      {
-        const FlushSubnormals ftz;
-#pragma omp for schedule(static)
-        for (Index blk = 0; blk < nblocks; ++blk) {
+      unsigned char* w = exceeded.data() + stride * std::size_t(omp_get_thread_num());
+      // G blocks at a time, their sweeps interleaved: one block's sweep is a chain of
+      // dependent sums and divisions, so several are needed to keep the divider busy. Groups
+      // are handed out in chunks as threads ask (a busy host slows one core more than the other).
+      constexpr Index G = 4;
+#pragma omp for schedule(dynamic, 8 * G)
+      for (Index first = 0; first < nblocks; first += G) {
+        const Index last = std::min(first + G, nblocks);
+        for (Index blk = first; blk < last; ++blk) {
           auto& B = blocks[std::size_t(blk)];
-          sweep<Reference>(B, B.valid);
-          worst = std::max(worst, worst_of(B));
+          if (begin == Begin::Fresh) {
+            node_cost(B);
+            kernel(B, o, all_lanes<S>(), false);
+            B.L = B.T;
+          }
+          if (begin != Begin::Continue) {
+            for (auto& x : B.a) x = splat<Lane>(S(1) / S(n));
+            sum_a(B);
+          }
+        }
+        bool full = last - first == G;
+        for (Index blk = first; blk < last && full; ++blk) full = blocks[std::size_t(blk)].valid == all_lanes<S>();
+        // The next group's blocks come from memory (all blocks together far exceed the
+        // caches): their cache lines are prefetched a few per sweep while this group sweeps.
+        const char* ahead = reinterpret_cast<const char*>(blocks.data() + last);
+        const char* ahead_end = reinterpret_cast<const char*>(blocks.data() + std::min(last + G, nblocks));
+        const std::ptrdiff_t per_sweep = to > from ? ((ahead_end - ahead) / 64 + (to - from) - 1) / (to - from) * 64 : 0;
+        auto prefetch_some = [&] {
+          for (const char* e = std::min(ahead + per_sweep, ahead_end); ahead < e; ahead += 64) __builtin_prefetch(ahead);
+        };
+        if (full) {
+          Blk* group[G];
+          for (Index g = 0; g < G; ++g) group[g] = &blocks[std::size_t(first + g)];
+          for (int s = from; s < to; ++s) {
+            prefetch_some();
+            sweep_group<Reference, int(G), true>(group);
+            bool any = false;
+            for (Index g = 0; g < G; ++g) any |= above(*group[g], inner_t, inner_next);
+            w[s] |= static_cast<unsigned char>(any);
+          }
+        } else {
+          for (int s = from; s < to; ++s) {
+            prefetch_some();
+            for (Index blk = first; blk < last; ++blk) {
+              auto& B = blocks[std::size_t(blk)];
+              sweep<Reference>(B, B.valid);
+              w[s] |= static_cast<unsigned char>(above(B, inner_t, inner_next));
+            }
+          }
+        }
+        for (Index blk = first; blk < last; ++blk) {
+          auto& B = blocks[std::size_t(blk)];
+          update_plan(B, B.valid, B.L);
+          w[cap] |= static_cast<unsigned char>(above(B, outer_t, outer_next));
         }
       }
-      flops += double(nblocks) * fm.sweep;
-      if (!(worst > o.inner_tol)) break;
     }
-    double worst = 0;
-#pragma omp parallel num_threads(threads) reduction(max : worst)
-    {
-      const FlushSubnormals ftz;
-#pragma omp for schedule(static)
-      for (Index blk = 0; blk < nblocks; ++blk) {
-        auto& B = blocks[std::size_t(blk)];
-        update_plan(B, B.valid);
-        worst = std::max(worst, worst_of(B));
-      }
+    for (int t = 1; t < std::max(threads, 1); ++t)
+      for (std::size_t s = 0; s <= std::size_t(cap); ++s) exceeded[s] |= exceeded[stride * std::size_t(t) + s];
+    if (begin == Begin::Fresh) flops += double(nblocks) * (fm.cost + fm.kern);
+    flops += double(nblocks) * (double(to - from) * fm.sweep + fm.plan);
+  };
+  // The batch's sweep count among the sweeps [from, to) just recorded: the first after which
+  // no problem's change exceeds inner_tol, or 0 if there is none.
+  auto first_done = [&](int from, int to) {
+    for (int s = from; s < to; ++s)
+      if (!exceeded[std::size_t(s)]) return s + 1;
+    return 0;
+  };
+  int it = 0, guess = cap;
+  bool outer_done = false;
+  // Each pass's threads flush subnormals (FlushSubnormals): the problems that have converged keep
+  // iterating until the last one has, and their plans decay through the subnormal range.
+  for (; it < o.outer_iter && !outer_done; ++it) {
+    pass(Begin::Fresh, 0, guess);
+    int sweeps = first_done(0, guess), done_to = guess;
+    if (sweeps == 0 && guess < cap) {
+      pass(Begin::Continue, guess, cap);
+      sweeps = first_done(guess, cap);
+      done_to = cap;
     }
-    flops += double(nblocks) * fm.plan;
-    outer_done = !(worst > o.outer_tol);
+    if (sweeps == 0) sweeps = cap;
+    if (sweeps != done_to) pass(Begin::Redo, 0, sweeps);
+    guess = sweeps;
+    outer_done = !exceeded[std::size_t(cap)];
   }
 #pragma omp parallel num_threads(threads) reduction(+ : converged)
   {

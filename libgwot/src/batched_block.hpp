@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "batched_lanes.hpp"
@@ -250,6 +251,58 @@ __attribute__((always_inline)) inline void sweep(Blk& B, Mask active) {
   }
 }
 
+// sweep() on G blocks at once, their operations interleaved: a block's sweep is a chain of
+// dependent sums and divisions (latency-bound alone), and G independent chains side by side
+// keep the divider busy. Each lane's arithmetic is exactly sweep()'s, in the same order.
+// Full: every lane of the G blocks holds a problem (no selects needed).
+template <bool Reference, int G, bool Full, class Blk>
+__attribute__((always_inline)) inline void sweep_group(Blk* const* Bs) {
+  using S = typename Blk::Scalar;
+  using Lane = typename Blk::Lane;
+  const Index n = Bs[0]->n(), m = Bs[0]->m();
+  const Lane p = splat<Lane>(S(1) / S(n)), q = splat<Lane>(S(1) / S(m));
+  const S guard = S(1e-10);
+  for (Index j = 0; j < m; ++j) {
+    Lane s[G];
+    for (int g = 0; g < G; ++g) s[g] = Bs[g]->K[std::size_t(j)] * Bs[g]->a[0];
+    for (Index i = 1; i < n; ++i)
+      for (int g = 0; g < G; ++g) s[g] += Bs[g]->K[std::size_t(i * m + j)] * Bs[g]->a[std::size_t(i)];
+    for (int g = 0; g < G; ++g) {
+      if constexpr (Reference) s[g] += guard;
+      if constexpr (Full) Bs[g]->b[std::size_t(j)] = q / s[g];
+      else Bs[g]->b[std::size_t(j)] = select_div(Bs[g]->valid, q, s[g], Bs[g]->b[std::size_t(j)]);
+    }
+  }
+  Lane num[G], sa[G];
+  for (Index i = 0; i < n; ++i) {
+    Lane s[G];
+    for (int g = 0; g < G; ++g) s[g] = Bs[g]->K[std::size_t(i * m)] * Bs[g]->b[0];
+    for (Index j = 1; j < m; ++j)
+      for (int g = 0; g < G; ++g) s[g] += Bs[g]->K[std::size_t(i * m + j)] * Bs[g]->b[std::size_t(j)];
+    for (int g = 0; g < G; ++g) {
+      Blk& B = *Bs[g];
+      if constexpr (Reference) s[g] += guard;
+      const Lane an = p / s[g];
+      const Lane d = vabs(Lane(an - B.a[std::size_t(i)]));
+      num[g] = i == 0 ? d : Lane(num[g] + d);
+      if constexpr (Full) B.a[std::size_t(i)] = an;
+      else B.a[std::size_t(i)] = select(B.valid, an, B.a[std::size_t(i)]);
+      sa[g] = i == 0 ? B.a[0] : Lane(sa[g] + B.a[std::size_t(i)]);
+    }
+  }
+  for (int g = 0; g < G; ++g) {
+    Blk& B = *Bs[g];
+    B.num = num[g];
+    B.den = B.suma;
+    B.suma = sa[g];
+    if constexpr (!Reference) {
+      Lane total = sa[g];
+      for (Index j = 0; j < m; ++j) total += B.b[std::size_t(j)];
+      B.bad |= B.valid & ~is_zero(Lane(total - total));
+    }
+  }
+}
+
 // Relative-change tests, lanes in `lanes` only: num / (den + 1e-10) > tol (above) or <= tol
 // (within), decided without the division as num > tol (den + 1e-10) or num <= tol (den + 1e-10):
 // the same decisions but for a ratio within rounding of tol. NaN is neither above nor within.
@@ -278,10 +331,41 @@ Lane relative(const Lane& num, const Lane& den) {
   return num / (den + ScalarOf<Lane>(1e-10));
 }
 
+// The lanes ratio_above compares with to decide "ratio > tol" as a comparison in double
+// would: t, the largest S at or below tol (no S lies strictly between t and tol), and the next
+// S above t.
+template <class Lane>
+std::pair<Lane, Lane> tolerance_threshold(double tol) {
+  using S = ScalarOf<Lane>;
+  S t = S(tol);
+  if (double(t) > tol) t = std::nextafter(t, -std::numeric_limits<S>::infinity());
+  return {splat<Lane>(t), splat<Lane>(std::nextafter(t, std::numeric_limits<S>::infinity()))};
+}
+
+// Lanes (of `lanes`) where relative(num, den) > t, exactly as that division and compare decide,
+// with the division only for lanes near the threshold. With d = den + 1e-10 positive and
+// finite: num - t d < 0 (one rounding, so the sign is exact) means num / d < t, which rounds to
+// at most t; num - t_next d > 0 (t_next: the next value above t) means num / d > t_next, which
+// rounds to at least t_next. Lanes that are neither (within an ulp of t, a zero or NaN
+// residual, d not positive and finite) are decided by the division itself.
+template <class Lane>
+__attribute__((always_inline)) inline Mask ratio_above(const Lane& num, const Lane& den, const Lane& t, const Lane& t_next, Mask lanes) {
+  using S = ScalarOf<Lane>;
+  const Lane d = den + S(1e-10), zero = splat<Lane>(S(0));
+  const Mask ok = greater(d, zero) & greater(splat<Lane>(std::numeric_limits<S>::max()), d);
+  const Mask below = greater(zero, fnmadd(t, d, num)) & ok;
+  const Mask above = greater(fnmadd(t_next, d, num), zero) & ok;
+  const Mask open = lanes & ~(below | above);
+  if (open) [[unlikely]]
+    return (above & lanes) | (greater(Lane(num / d), t) & open);
+  return above & lanes;
+}
+
 // T = diag(a) K diag(b) for the lanes in `active`; leaves |T - T0|_1 and |T0|_1 (T0 >= 0) in
-// num and den.
-template <class Blk>
-void update_plan(Blk& B, Mask active) {
+// num and den. T0 is the plan before the step: B.T itself, or a copy of it (batch-wide
+// stopping keeps one in B.L, free once the kernel is formed, so that a step can be redone).
+template <class Blk, class Store>
+void update_plan(Blk& B, Mask active, const Store& T0) {
   using Lane = typename Blk::Lane;
   const Index n = B.n(), m = B.m();
   Lane num = splat<Lane>(0), den = splat<Lane>(0);
@@ -289,13 +373,18 @@ void update_plan(Blk& B, Mask active) {
     for (Index j = 0; j < m; ++j) {
       const std::size_t k = std::size_t(i * m + j);
       const Lane t = B.a[std::size_t(i)] * B.K[k] * B.b[std::size_t(j)];
-      const Lane d = vabs(Lane(t - B.T[k]));
+      const Lane t0 = T0[k];
+      const Lane d = vabs(Lane(t - t0));
       num = k == 0 ? d : Lane(num + d);
-      den = k == 0 ? B.T[k] : Lane(den + B.T[k]);
+      den = k == 0 ? t0 : Lane(den + t0);
       B.T[k] = select(active, t, B.T[k]);
     }
   B.num = num;
   B.den = den;
+}
+template <class Blk>
+void update_plan(Blk& B, Mask active) {
+  update_plan(B, active, B.T);
 }
 
 struct FlopModel {

@@ -3,7 +3,7 @@
 // lane-wise exp, integer lane counters, and flushing subnormals for the solver's duration.
 #pragma once
 
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) || defined(__AVX__)
 #include <immintrin.h>
 #endif
 #if defined(__SSE2__)
@@ -105,10 +105,32 @@ inline typename SimdTypes<ScalarOf<V>>::I lane_bits(Mask m) {
 }
 template <class I>
 inline Mask bits_of(const I& c) {  // c: a vector compare result (-1 / 0 per lane)
+#if defined(__AVX__) && !defined(__AVX512F__)
+  // 32-byte lanes: the sign bits in one instruction (each lane of c is all ones or zero).
+  if constexpr (sizeof(I) == 32 && sizeof(c[0]) == 8) return Mask(_mm256_movemask_pd((__m256d)c));
+  else if constexpr (sizeof(I) == 32 && sizeof(c[0]) == 4) return Mask(_mm256_movemask_ps((__m256)c));
+  else if constexpr (sizeof(I) == 16 && sizeof(c[0]) == 4) return Mask(_mm_movemask_ps((__m128)c));
+#endif
   Mask m = 0;
   for (std::size_t l = 0; l < sizeof(I) / sizeof(c[0]); ++l)
     if (c[l]) m |= Mask(1) << l;
   return m;
+}
+
+// c - a b rounded once, lane by lane (an FMA where the instruction set has one).
+template <class V>
+inline V fnmadd(V a, V b, V c) {
+#if defined(__AVX512F__)
+  if constexpr (sizeof(a[0]) == 8) return (V)_mm512_fnmadd_pd((__m512d)a, (__m512d)b, (__m512d)c);
+  else return (V)_mm512_fnmadd_ps((__m512)a, (__m512)b, (__m512)c);
+#elif defined(__FMA__)
+  if constexpr (sizeof(a[0]) == 8) return (V)_mm256_fnmadd_pd((__m256d)a, (__m256d)b, (__m256d)c);
+  else return (V)_mm256_fnmadd_ps((__m256)a, (__m256)b, (__m256)c);
+#else
+  V r;
+  for (std::size_t l = 0; l < sizeof(V) / sizeof(a[0]); ++l) r[l] = std::fma(-a[l], b[l], c[l]);
+  return r;
+#endif
 }
 
 // |x| (clears the sign bit).
@@ -230,7 +252,8 @@ inline V vexp(const V& x0) {
   const I above = x > hi;
   x = (V)(((I)hi & above) | ((I)x & ~above));
   const S shifter = dbl ? S(6755399441055744.0) : S(12582912.0f);
-  const V n = (x * S(1.4426950408889634074) + shifter) - shifter;
+  const V t = x * S(1.4426950408889634074) + shifter;  // n + shifter, exactly
+  const V n = t - shifter;
   V r = x - n * S(dbl ? C::d_ln2_hi : C::f_ln2_hi);
   r = r - n * S(dbl ? C::d_ln2_lo : C::f_ln2_lo);
   V p;
@@ -242,7 +265,9 @@ inline V vexp(const V& x0) {
     for (int k = 1; k < 6; ++k) p = p * r + C::f_poly[k];
     p = p * (r * r) + (r + S(1));
   }
-  const I ni = __builtin_convertvector(n, I);
+  // n as an integer: the low bits of t's representation (n + 1.5 2^52 has n in its mantissa),
+  // without a double -> int64 conversion (AVX2 has none: it would take one lane at a time).
+  const I ni = (I)t - (I)splat<V>(shifter);
   const I n1 = ni >> 1, n2 = ni - n1;
   constexpr int mant = dbl ? 52 : 23, bias = dbl ? 1023 : 127;
   const V f1 = (V)((n1 + bias) << mant), f2 = (V)((n2 + bias) << mant);

@@ -1,6 +1,6 @@
 #pragma once
 // Test hooks of batched.cpp (not part of the public API, not installed): the lane-wise exp the
-// batched kernel uses, and the per-problem loop's division-free relative-change tests. Shared by
+// batched kernel uses, and the division-free relative-change tests of both loops. Shared by
 // batched.cpp and tests/test_batched.cpp so that the two cannot disagree on the signatures.
 #include "gwot/types.hpp"
 
@@ -13,5 +13,9 @@ void batched_lane_exp(const float* x, float* y, Index count);
 // bit 1 when it is <= tol (the outer loop has converged).
 int batched_tolerance_test(double num, double den, double tol);
 int batched_tolerance_test(float num, float den, float tol);
+// The batch-wide loop's test, without the division near-never: whether num / (den + 1e-10),
+// computed in the argument's type, compared in double, is > tol (false for NaN).
+bool batched_ratio_above(double num, double den, double tol);
+bool batched_ratio_above(float num, float den, double tol);
 
 }  // namespace gwot::detail
