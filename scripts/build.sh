@@ -2,14 +2,14 @@
 # Configures and builds one of the presets of CMakePresets.json (default: release) into
 # build/<preset>: everything, or only the targets named with --target (e.g. --target spd_app,
 # what the main job runs). Other arguments go to the configure step.
-# Usage: scripts/build.sh [release|ci|asan|package] [--target T]... [extra cmake args...]
+# Usage: scripts/build.sh [release|ci|asan|fuzz-app|package] [--target T]... [extra cmake args...]
 set -eu
 cd "$(dirname "$0")/.."
 preset="${1:-release}"
 [ $# -gt 0 ] && shift
 case "$preset" in
-  release|ci|asan|package) ;;
-  *) echo "build.sh: unknown preset '$preset' (known: release, ci, asan, package)" >&2; exit 2 ;;
+  release|ci|asan|fuzz-app|package) ;;
+  *) echo "build.sh: unknown preset '$preset' (known: release, ci, asan, fuzz-app, package)" >&2; exit 2 ;;
 esac
 targets=""
 configure_args=""

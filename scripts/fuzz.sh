@@ -2,7 +2,9 @@
 # Long fuzzing runs of the libFuzzer targets (tests/fuzz), for docs/reliability.md: each target
 # for RUNS executions or SECONDS seconds, whichever comes first, from its seed corpus, with the
 # inputs it finds kept in WORK/<target>/ (so a later run continues from them) and its log in
-# WORK/<target>.log. Needs the asan preset's build (scripts/build.sh asan).
+# WORK/<target>.log. Needs the asan preset's build (scripts/build.sh asan) for the library's
+# targets and the fuzz-app preset's for the app's (fuzz_app_*: scripts/build.sh fuzz-app
+# --target fuzz_app_config ...).
 # Usage: scripts/fuzz.sh [--runs N] [--seconds S] [--work DIR] [TARGET...]   (default: all)
 set -eu
 cd "$(dirname "$0")/.."
@@ -22,8 +24,11 @@ done
 [ -n "$targets" ] || targets="$(ls tests/fuzz/corpus)"
 mkdir -p "$work"
 for t in $targets; do
-  bin="build/asan/tests/fuzz/$t"
-  [ -x "$bin" ] || { echo "fuzz.sh: $bin not built (scripts/build.sh asan)" >&2; exit 1; }
+  case "$t" in
+    fuzz_app_*) bin="build/fuzz-app/tests/fuzz/app/$t"; how="the fuzz-app preset" ;;
+    *) bin="build/asan/tests/fuzz/$t"; how="scripts/build.sh asan" ;;
+  esac
+  [ -x "$bin" ] || { echo "fuzz.sh: $bin not built ($how)" >&2; exit 1; }
   mkdir -p "$work/$t"
   echo "== $t: up to $runs runs or $seconds s"
   status=0

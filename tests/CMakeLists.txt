@@ -91,9 +91,14 @@ if(NOT GWOT_SANITIZE)
   set_tests_properties(install_and_examples PROPERTIES TIMEOUT 900)
 endif()
 
-# The application's tests (spd_app), when the application is built.
+# The application's tests (spd_app), when the application is built, and its fuzz targets (with
+# libFuzzer in a GWOT_FUZZ build, which is for fuzzing: the app's unit tests are left to the
+# other builds; as corpus replays otherwise).
 if(TARGET spd_cli)
-  add_subdirectory(app)
+  if(NOT GWOT_FUZZ)
+    add_subdirectory(app)
+  endif()
+  add_subdirectory(fuzz/app)
 endif()
 
 # libFuzzer targets and their smoke runs (GWOT_FUZZ=ON: the asan preset, with clang).

@@ -86,6 +86,9 @@ std::optional<std::vector<ManifestEntry>> read_manifest(const fs::path& dir, lon
     std::string word;
     ManifestEntry e;
     if (!(fields >> word >> e.name >> e.size >> e.hash) || word != "blob") return std::nullopt;
+    // Only the names save() writes: a name such as "../step_1/a" would read a file outside the
+    // checkpoint (found by tests/fuzz/app/fuzz_app_checkpoint, docs/reliability.md).
+    if (!valid_blob_name(e.name)) return std::nullopt;
     entries.push_back(std::move(e));
   }
   return std::nullopt;  // no "end": not written completely
@@ -102,10 +105,11 @@ bool complete(const fs::path& dir, long long step) {
   return true;
 }
 
-// Leftovers of saves this store's naming marks as its own: interrupted builds, replaced
-// checkpoints not yet deleted, temporaries of the `latest` pointer.
+// Leftovers of saves: interrupted builds and replaced checkpoints not yet deleted (this store's
+// naming), temporaries of the `latest` pointer (write_file_atomic's).
 bool is_own_temporary(const std::string& name) {
-  return name.rfind(".tmp-step_", 0) == 0 || name.rfind(".old-step_", 0) == 0 || name.rfind(".latest.tmp-", 0) == 0;
+  return name.rfind(".tmp-step_", 0) == 0 || name.rfind(".old-step_", 0) == 0 ||
+         (name.rfind(".latest.", 0) == 0 && is_temporary_name(name));
 }
 
 [[noreturn]] void fail_errno(const std::string& what, const fs::path& path, int error) {

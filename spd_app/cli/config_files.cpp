@@ -133,7 +133,9 @@ std::vector<Assignment> read_config_file(const std::filesystem::path& file) {
     nlohmann::json json;
     try {
       json = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {
+      // parse_error, and out_of_range for a number beyond double (1e400: found by
+      // tests/fuzz/app/fuzz_app_config, docs/reliability.md)
       throw UsageError(origin + ": " + e.what());
     }
     if (!json.is_object()) throw UsageError(origin + ": the top level must be an object of keys");

@@ -310,6 +310,9 @@ TEST_CASE("cli: config file errors name the file and the problem") {
                     "config file '" + (tmp.path / "x.json").string() + "': unknown key 'mppe'"));
   CHECK(starts_with(file_error("x.json", "{\"qmix\": {\"lr\": }}"),
                     "config file '" + (tmp.path / "x.json").string() + "': [json.exception.parse_error"));
+  // A number beyond double: the JSON parser's out_of_range, as a UsageError naming the file.
+  CHECK(starts_with(file_error("x.json", "{\"qmix\": {\"lr\": 1e400}}"),
+                    "config file '" + (tmp.path / "x.json").string() + "': [json.exception.out_of_range"));
   CHECK(file_error("x.json", "[1, 2]") ==
         "config file '" + (tmp.path / "x.json").string() + "': the top level must be an object of keys");
   CHECK(file_error("x.json", "{\"qmix\": {\"lr\": null}}") ==

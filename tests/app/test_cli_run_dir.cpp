@@ -333,6 +333,23 @@ TEST_CASE("cli: resume's checkpoint is the newest that loads; each damaged newer
   CHECK(has(found->skipped[2], "no valid MANIFEST"));
   CHECK(found->skipped[3].rfind("step_20: ", 0) == 0);
 
+  // A MANIFEST naming a file outside its checkpoint (size and hash right) is damage, not a blob.
+  {
+    std::string manifest = spd::cli::read_file(dir / "step_10" / "MANIFEST");
+    manifest.replace(manifest.find("step 10"), 7, "step 60");
+    manifest.replace(manifest.find("blob a "), 7, "blob ../step_10/a ");
+    fs::create_directory(dir / "step_60");
+    std::ofstream(dir / "step_60" / "MANIFEST", std::ios::binary) << manifest;
+    const auto past = store.load_newest_valid();
+    REQUIRE(past.has_value());
+    CHECK(past->step == 10);
+    REQUIRE_FALSE(past->skipped.empty());
+    CHECK(past->skipped[0].rfind("step_60: ", 0) == 0);
+    CHECK(has(past->skipped[0], "no valid MANIFEST"));
+    CHECK_THROWS_AS(store.load(60), std::runtime_error);
+    fs::remove_all(dir / "step_60");
+  }
+
   // None loads: an error naming each, and nothing deleted.
   std::ofstream(dir / "step_10" / "a", std::ios::binary | std::ios::trunc) << "x";
   const std::string why = error_of<std::runtime_error>([&] { (void)store.load_newest_valid(); });
