@@ -41,7 +41,10 @@ void run(FuzzedDataProvider& in) {
         col = o.norm == gwot::MarginalNorm::L1 ? col + d : o.norm == gwot::MarginalNorm::L2 ? col + d * d : std::max(col, d);
       }
       if (o.norm == gwot::MarginalNorm::L2) col = std::sqrt(col);
-      gwot_fuzz::require(col <= r.marginal_error * (1 + 1e-9) + 1e-300, "sinkhorn: the plan's column error exceeds the reported one", [&] {
+      // Up to the rounding of the column sums: the solver sums the plan as it forms it, in its
+      // own order (regression_reported_error_summation_order), 2 n eps mass at most apart.
+      const double order = 2.0 * double(n) * double(std::numeric_limits<S>::epsilon()) * mass;
+      gwot_fuzz::require(col <= r.marginal_error * (1 + 1e-9) + order + 1e-300, "sinkhorn: the plan's column error exceeds the reported one", [&] {
         dump();
         std::fprintf(stderr, "plan =\n%s\nreported error %.17g measured %.17g\n", gwot_fuzz::show(r.plan).c_str(), r.marginal_error, col);
       });
