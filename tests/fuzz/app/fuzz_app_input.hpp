@@ -45,18 +45,19 @@ inline std::vector<std::string> split_parts(const std::uint8_t* data, std::size_
   return out;
 }
 
-/// A directory of this process's own under the system's temporary directory, removed at exit.
+/// A directory of this process's own under the system's temporary directory (mkdtemp fills in
+/// the template's trailing X's), removed at exit.
 inline const std::filesystem::path& scratch_dir() {
   static const std::filesystem::path dir = [] {
-    std::string t = (std::filesystem::temp_directory_path() / "spd_fuzz_XXXXXX").string();
-    if (!::mkdtemp(t.data())) fail("cannot create a scratch directory");
-    static const std::filesystem::path keep = t;
-    std::atexit([] {
-      std::error_code ec;
-      std::filesystem::remove_all(keep, ec);
-    });
-    return keep;
+    std::string name = (std::filesystem::temp_directory_path() / "spd_fuzz_XXXXXX").string();
+    if (!::mkdtemp(name.data())) fail("cannot create a scratch directory");
+    return std::filesystem::path(name);
   }();
+  static const bool cleanup = (std::atexit([] {
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }), true);
+  (void)cleanup;
   return dir;
 }
 
