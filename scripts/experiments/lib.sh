@@ -20,11 +20,11 @@ pretrain_jobs() {
   exec scripts/experiments/pretrain_one.sh "$a" "$o" "$n" "$al" "$se" '"$5"' "$@"' "$1" "$2" < "$4"
 }
 
-# finetune_jobs APP OUT_DIR JOBS COMMON: finetune_one.sh for every line
-# "name seed [options and key=value ...]" of the file JOBS, two runs at a time, with the options
-# COMMON (split into words) after the line's own.
+# finetune_jobs APP OUT_DIR JOBS COMMON [PARALLEL]: finetune_one.sh for every line
+# "name seed [options and key=value ...]" of the file JOBS, PARALLEL runs at a time (default 2),
+# with the options COMMON (split into words) after the line's own.
 finetune_jobs() {
   # shellcheck disable=SC2016,SC2086
-  xargs -P 2 -L 1 sh -c 'a=$0 o=$1 n=$2 s=$3; shift 3
+  xargs -P "${5:-2}" -L 1 sh -c 'a=$0 o=$1 n=$2 s=$3; shift 3
   exec scripts/experiments/finetune_one.sh "$a" "$o" "$n" "$s" "$@" '"$4" "$1" "$2" < "$3"
 }

@@ -29,8 +29,9 @@ std::optional<std::uint64_t> parse_seed_option(const std::string& text, const ch
 }
 
 const std::vector<std::string>& network_shape_keys() {
-  static const std::vector<std::string> keys{"qmix.rnn_hidden_dim", "qmix.mixing_embed_dim", "qmix.hypernet_embed",
-                                             "qmix.obs_last_action", "qmix.obs_agent_id"};
+  static const std::vector<std::string> keys{"qmix.rnn_hidden_dim",   "qmix.mixer",           "qmix.mixing_embed_dim",
+                                             "qmix.hypernet_embed",   "qmix.qplex_kernels",   "qmix.qplex_adv_layers",
+                                             "qmix.qplex_adv_embed",  "qmix.obs_last_action", "qmix.obs_agent_id"};
   return keys;
 }
 

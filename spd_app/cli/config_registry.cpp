@@ -320,8 +320,17 @@ std::vector<ConfigKey> build_registry() {
                         "reward of any other terminal step (SPD: -1)"));
 
   k.push_back(field_key("qmix.rnn_hidden_dim", qmix, &QmixConfig::rnn_hidden_dim, "agent GRU width (pymarl: 64)"));
-  k.push_back(field_key("qmix.mixing_embed_dim", qmix, &QmixConfig::mixing_embed_dim, "mixer embedding width"));
-  k.push_back(field_key("qmix.hypernet_embed", qmix, &QmixConfig::hypernet_embed, "hypernetwork hidden width"));
+  k.push_back(choice_key("qmix.mixer", qmix, &QmixConfig::mixer, {"qmix", "qplex"},
+                         {marl::MixerKind::Qmix, marl::MixerKind::Qplex},
+                         "mixing network: QMIX's monotone mixer, or QPLEX's duplex dueling one (docs/qmix.md)"));
+  k.push_back(field_key("qmix.mixing_embed_dim", qmix, &QmixConfig::mixing_embed_dim, "QMIX mixer embedding width"));
+  k.push_back(field_key("qmix.hypernet_embed", qmix, &QmixConfig::hypernet_embed,
+                        "hypernetwork hidden width (QMIX; QPLEX's W and V)"));
+  k.push_back(field_key("qmix.qplex_kernels", qmix, &QmixConfig::qplex_kernels, "QPLEX attention heads (pymarl2: 4)"));
+  k.push_back(field_key("qmix.qplex_adv_layers", qmix, &QmixConfig::qplex_adv_layers,
+                        "QPLEX: layers of each attention head's networks, 1-3 (pymarl2: 2)"));
+  k.push_back(field_key("qmix.qplex_adv_embed", qmix, &QmixConfig::qplex_adv_embed,
+                        "QPLEX: hidden width of the attention heads (pymarl2: 64)"));
   k.push_back(field_key("qmix.obs_last_action", qmix, &QmixConfig::obs_last_action,
                         "agent input includes the one-hot last action"));
   k.push_back(field_key("qmix.obs_agent_id", qmix, &QmixConfig::obs_agent_id,

@@ -128,7 +128,7 @@ class FinetuneTask final : public RunnerTask<url::Finetuner> {
   void start(Logger& log) override {
     const url::FinetuneConfig& f = config_.finetune;
     if (!f.from.empty()) load_pretrained(runner_, config_, log);
-    const std::string what = f.from.empty() ? std::string("QMIX from scratch")
+    const std::string what = f.from.empty() ? std::string(marl::learner_name(config_.qmix.mixer)) + " from scratch"
                              : candidates_ > 1 ? "the best of " + std::to_string(candidates_) +
                                                      " pretrained skills (selection for " + std::to_string(f.judge_t) +
                                                      " steps)"

@@ -75,7 +75,7 @@ class TrainTask final : public RunnerTask<marl::QmixTrainer> {
 
   void start(Logger& log) override {
     const envs::EnvSpec& s = runner_.spec();
-    log.log("train: QMIX on " + config_.env.name + " (preset " + config_.env.preset + "), " +
+    log.log(std::string("train: ") + marl::learner_name(config_.qmix.mixer) + " on " + config_.env.name + " (preset " + config_.env.preset + "), " +
             std::to_string(s.n_agents) + " agents, obs " + std::to_string(s.obs_dim) + ", state " +
             std::to_string(s.state_dim) + ", " + std::to_string(s.n_actions) + " actions, episode " +
             std::to_string(s.episode_limit) + " steps; t_max " + std::to_string(config_.run.t_max));

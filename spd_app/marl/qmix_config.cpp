@@ -9,6 +9,11 @@ std::string QmixConfig::first_problem() const {
   if (rnn_hidden_dim < 1) return "qmix.rnn_hidden_dim must be >= 1";
   if (mixing_embed_dim < 1) return "qmix.mixing_embed_dim must be >= 1";
   if (hypernet_embed < 1) return "qmix.hypernet_embed must be >= 1";
+  if (qplex_kernels < 1) return "qmix.qplex_kernels must be >= 1";
+  if (qplex_adv_layers < 1 || qplex_adv_layers > 3) return "qmix.qplex_adv_layers must be 1, 2 or 3";
+  if (qplex_adv_embed < 1) return "qmix.qplex_adv_embed must be >= 1";
+  if (mixer == MixerKind::Qplex && !double_q)
+    return "qmix.mixer = qplex needs qmix.double_q = true (its targets use the online network's greedy actions, as pymarl2's)";
   if (!(gamma >= 0.0 && gamma <= 1.0)) return "qmix.gamma must be in [0, 1]";
   if (!(td_lambda >= 0.0 && td_lambda <= 1.0)) return "qmix.td_lambda must be in [0, 1]";
   if (!positive(lr)) return "qmix.lr must be a positive number";

@@ -8,12 +8,20 @@
 namespace spd::marl {
 
 enum class OptimizerKind { Adam, RMSprop };
+// The mixing network: QMIX's monotone hypernetwork mixer (the SPD code's), or QPLEX's duplex
+// dueling mixer (pymarl2's dmaq_qatten_learner with qplex.yaml; nn/duplex_mixer.hpp).
+enum class MixerKind { Qmix, Qplex };
+inline const char* learner_name(MixerKind m) { return m == MixerKind::Qplex ? "QPLEX" : "QMIX"; }
 
 struct QmixConfig : Validated<QmixConfig> {
   // Networks
   int rnn_hidden_dim = 256;      // agent GRU width (pymarl: 64)
-  int mixing_embed_dim = 32;
-  int hypernet_embed = 64;
+  MixerKind mixer = MixerKind::Qmix;
+  int mixing_embed_dim = 32;     // QMIX only
+  int hypernet_embed = 64;       // QMIX's hypernetworks; QPLEX's W and V
+  int qplex_kernels = 4;         // QPLEX attention heads (pymarl2 num_kernel)
+  int qplex_adv_layers = 2;      // layers of each head's networks, 1-3 (adv_hypernet_layers)
+  int qplex_adv_embed = 64;      // their hidden width (adv_hypernet_embed)
   bool obs_last_action = true;   // agent input gets the one-hot last action
   bool obs_agent_id = true;      // agent input gets the one-hot agent id
   // Learning

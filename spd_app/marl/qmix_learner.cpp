@@ -38,13 +38,27 @@ QmixLearner::QmixLearner(const envs::EnvSpec& spec, const QmixConfig& config, st
   config.validate();
   layout_ = agent_input_layout(spec, config);
   agent_ = RnnAgent(layout_.size(), config.rnn_hidden_dim, spec.n_actions);
-  mixer_ = nn::QMixer(spec.n_agents, spec.state_dim, config.mixing_embed_dim, config.hypernet_embed);
   std::mt19937_64 rng(seed);
   agent_.reset_parameters(rng);
-  mixer_.reset_parameters(rng);
+  if (qplex()) {
+    nn::DuplexMixerShape shape;
+    shape.n_agents = spec.n_agents;
+    shape.state_dim = spec.state_dim;
+    shape.n_actions = spec.n_actions;
+    shape.hypernet_embed = config.hypernet_embed;
+    shape.kernels = config.qplex_kernels;
+    shape.adv_layers = config.qplex_adv_layers;
+    shape.adv_embed = config.qplex_adv_embed;
+    duplex_ = nn::DuplexMixer(shape);
+    duplex_.reset_parameters(rng);
+    target_duplex_ = duplex_;
+  } else {
+    mixer_ = nn::QMixer(spec.n_agents, spec.state_dim, config.mixing_embed_dim, config.hypernet_embed);
+    mixer_.reset_parameters(rng);
+    target_mixer_ = mixer_;
+  }
   target_agent_ = agent_;
-  target_mixer_ = mixer_;
-  params_ = concat(agent_.parameters(), mixer_.parameters());
+  params_ = concat(agent_.parameters(), mixer_parameters());
   for (nn::Parameter* p : params_) p->zero_grad();
   if (config.optimizer == OptimizerKind::Adam) {
     nn::AdamOptions o;
@@ -57,9 +71,15 @@ QmixLearner::QmixLearner(const envs::EnvSpec& spec, const QmixConfig& config, st
   }
 }
 
+nn::ParameterList QmixLearner::mixer_parameters() { return qplex() ? duplex_.parameters() : mixer_.parameters(); }
+
+nn::ParameterList QmixLearner::target_mixer_parameters() {
+  return qplex() ? target_duplex_.parameters() : target_mixer_.parameters();
+}
+
 void QmixLearner::update_targets() {
   nn::copy_parameters(agent_.parameters(), target_agent_.parameters());
-  nn::copy_parameters(mixer_.parameters(), target_mixer_.parameters());
+  nn::copy_parameters(mixer_parameters(), target_mixer_parameters());
 }
 
 TrainStats QmixLearner::train(const Batch& batch, long long episode_num) {
@@ -87,28 +107,58 @@ TrainStats QmixLearner::compute_gradients(const Batch& batch) {
   target_agent_.forward_sequence(inputs_, T + 1, N, q_target_, target_cache_);
 
   // Taken-action values (steps 0..T-1) and the double-Q bootstrap values (all T+1 steps).
-  qc_.resize(Eigen::Index(T) * B, n);
+  const Eigen::Index taken_rows = Eigen::Index(T) * B;
+  qc_.resize(taken_rows, n);
   tq_.resize(Eigen::Index(T + 1) * B, n);
+  const bool duplex = qplex();
+  if (duplex) {
+    max_q_.resize(taken_rows, n);
+    target_max_q_.resize(Eigen::Index(T + 1) * B, n);
+    taken_onehot_.setZero(taken_rows, Eigen::Index(n) * A);
+    greedy_onehot_.setZero(Eigen::Index(T + 1) * B, Eigen::Index(n) * A);
+  }
+  const auto argmax_available = [A](const nn::Matrix& values, Eigen::Index r, const std::uint8_t* av) {
+    int best = -1;
+    float best_v = -std::numeric_limits<float>::infinity();
+    for (int a = 0; a < A; ++a)
+      if (av[a] && (best < 0 || values(r, a) > best_v)) { best_v = values(r, a); best = a; }
+    return best;
+  };
   for (Eigen::Index r = 0; r < rows_all; ++r) {
     const Eigen::Index team_row = r / n;
     const int i = int(r % n);
     const std::uint8_t* av = batch.avail.data() + std::size_t(r) * A;
     const int taken = batch.actions[std::size_t(r)];
-    if (team_row < Eigen::Index(T) * B) qc_(team_row, i) = q_(r, taken);
-    const auto& pick_from = cfg_.double_q ? q_ : q_target_;
-    int best = -1;
-    float best_v = -std::numeric_limits<float>::infinity();
-    for (int a = 0; a < A; ++a)
-      if (av[a] && (best < 0 || pick_from(r, a) > best_v)) { best_v = pick_from(r, a); best = a; }
+    if (team_row < taken_rows) qc_(team_row, i) = q_(r, taken);
+    const int best = argmax_available(cfg_.double_q ? q_ : q_target_, r, av);
     // Padded steps have no available action; their value is masked out of every target.
     tq_(team_row, i) = best < 0 ? 0.0f : q_target_(r, best);
+    if (!duplex || best < 0) {
+      if (duplex) target_max_q_(team_row, i) = 0.0f;
+      if (duplex && team_row < taken_rows) max_q_(team_row, i) = 0.0f;
+      continue;
+    }
+    // QPLEX (double Q): `best` is the online network's greedy action.
+    const int target_best = argmax_available(q_target_, r, av);
+    target_max_q_(team_row, i) = q_target_(r, target_best);
+    greedy_onehot_(team_row, Eigen::Index(i) * A + best) = 1.0f;
+    if (team_row < taken_rows) {
+      max_q_(team_row, i) = q_(r, best);
+      taken_onehot_(team_row, Eigen::Index(i) * A + taken) = 1.0f;
+    }
   }
 
   const Eigen::Map<const nn::Matrix> states(batch.state.data(), Eigen::Index(T + 1) * B, batch.state_dim);
-  target_mixer_.forward(tq_, states, qbar_, &target_mix_cache_);
+  if (duplex)
+    target_duplex_.forward(tq_, states, greedy_onehot_, target_max_q_, qbar_, &target_duplex_cache_);
+  else
+    target_mixer_.forward(tq_, states, qbar_, &target_mix_cache_);
   td_lambda_targets(batch.reward, batch.terminated, batch.mask, qbar_.data(), T, B, cfg_.gamma, cfg_.td_lambda,
                     targets_);
-  mixer_.forward(qc_, states.topRows(Eigen::Index(T) * B), qtot_, &mix_cache_);
+  if (duplex)
+    duplex_.forward(qc_, states.topRows(taken_rows), taken_onehot_, max_q_, qtot_, &duplex_cache_);
+  else
+    mixer_.forward(qc_, states.topRows(taken_rows), qtot_, &mix_cache_);
 
   double mask_sum = 0.0;
   for (float m : batch.mask) mask_sum += m;
@@ -131,7 +181,10 @@ TrainStats QmixLearner::compute_gradients(const Batch& batch) {
   st.target_mean = tm / mask_sum;
 
   optimizer_->zero_grad();
-  mixer_.backward(mix_cache_, dqtot_, &dqc_);
+  if (duplex)
+    duplex_.backward(duplex_cache_, dqtot_, &dqc_);
+  else
+    mixer_.backward(mix_cache_, dqtot_, &dqc_);
   dq_.setZero(rows_all, A);
   for (Eigen::Index r = 0; r < Eigen::Index(T) * N; ++r)
     dq_(r, batch.actions[std::size_t(r)]) = dqc_(r / n, int(r % n));
@@ -145,9 +198,9 @@ void QmixLearner::save(std::ostream& out) const {
   bin::write<std::int64_t>(out, last_target_update_episode_);
   bin::write<std::int64_t>(out, updates_);
   nn::save_parameters(out, self.agent_.parameters());
-  nn::save_parameters(out, self.mixer_.parameters());
+  nn::save_parameters(out, self.mixer_parameters());
   nn::save_parameters(out, self.target_agent_.parameters());
-  nn::save_parameters(out, self.target_mixer_.parameters());
+  nn::save_parameters(out, self.target_mixer_parameters());
   optimizer_->save_state(out);
 }
 
@@ -156,9 +209,9 @@ void QmixLearner::load(std::istream& in) {
   last_target_update_episode_ = bin::read<std::int64_t>(in, "target update episode");
   updates_ = bin::read<std::int64_t>(in, "update count");
   nn::load_parameters(in, agent_.parameters());
-  nn::load_parameters(in, mixer_.parameters());
+  nn::load_parameters(in, mixer_parameters());
   nn::load_parameters(in, target_agent_.parameters());
-  nn::load_parameters(in, target_mixer_.parameters());
+  nn::load_parameters(in, target_mixer_parameters());
   optimizer_->load_state(in);
 }
 
@@ -168,8 +221,8 @@ void QmixLearner::start_from(std::istream& saved, bool mixer, bool optimizer) {
   nn::copy_parameters(source.agent_.parameters(), agent_.parameters());
   nn::copy_parameters(source.agent_.parameters(), target_agent_.parameters());
   if (mixer) {
-    nn::copy_parameters(source.mixer_.parameters(), mixer_.parameters());
-    nn::copy_parameters(source.mixer_.parameters(), target_mixer_.parameters());
+    nn::copy_parameters(source.mixer_parameters(), mixer_parameters());
+    nn::copy_parameters(source.mixer_parameters(), target_mixer_parameters());
   }
   if (optimizer) {
     std::stringstream state;

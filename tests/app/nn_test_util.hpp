@@ -7,7 +7,7 @@
 #include <cmath>
 #include <functional>
 
-#include "nn/tensor.hpp"
+#include "nn/layers.hpp"
 
 namespace spd::test {
 
@@ -73,6 +73,21 @@ inline int gradient_mismatches(Matrix& value, const Matrix& analytic, const std:
     }
   }
   return bad;
+}
+
+// Shifts each bias of `lin` (by multiples of margin) until column j of values() - which moves
+// one for one with bias j - stays at least `margin` from 0 in every row: finite differences
+// must not straddle the kinks of ReLU and |.| (or ELU's jump in curvature).
+inline void clear_of_zero(nn::Linear& lin, const std::function<Matrix()>& values, float margin) {
+  for (Eigen::Index j = 0; j < lin.out_features(); ++j) {
+    const float b0 = lin.bias.value(0, j);
+    for (int k = 0; k < 64; ++k) {
+      const int step = (k + 1) / 2 * (k % 2 == 0 ? -1 : 1);  // 0, +1, -1, +2, -2, ...
+      lin.bias.value(0, j) = b0 + static_cast<float>(step) * margin;
+      if (values().col(j).cwiseAbs().minCoeff() >= margin) break;
+      REQUIRE(k < 63);
+    }
+  }
 }
 
 }  // namespace spd::test

@@ -98,12 +98,12 @@ TEST_CASE("cli: the registry has one key per field and each key writes only its 
     CHECK(!k.doc.empty());
     CHECK(find_key(k.name) == &k);
   }
-  // RunConfig 9 fields, EnvSelection 2, MpeTagConfig 7, QmixConfig 23 (adam_*/rmsprop_* count singly),
+  // RunConfig 9 fields, EnvSelection 2, MpeTagConfig 7, QmixConfig 27 (adam_*/rmsprop_* count singly),
   // UrlConfig 29 (gw_outer_tol/gw_inner_tol count singly), FinetuneConfig 11, FootballConfig 7.
   CHECK(per_section["run"] == 9);
   CHECK(per_section["env"] == 2);
   CHECK(per_section["mpe"] == 7);
-  CHECK(per_section["qmix"] == 23);
+  CHECK(per_section["qmix"] == 27);
   CHECK(per_section["url"] == 29);
   CHECK(per_section["finetune"] == 11);
   CHECK(per_section["football"] == 7);

@@ -74,6 +74,18 @@ TEST_CASE("cli: finetune selects among pretrained skills, or fine-tunes one, or 
   REQUIRE(run_exe("finetune --run-dir " + scratch.string() + " run.t_max=200 qmix.rnn_hidden_dim=8" + common, &err) ==
           0);
   CHECK(has(slurp(scratch / "log.txt"), "QMIX from scratch"));
+  // QPLEX from scratch, and a refusal to start QPLEX from QMIX-pretrained skills.
+  const fs::path qplex = tmp.path / "qplex";
+  REQUIRE(run_exe("finetune --run-dir " + qplex.string() + " run.t_max=200 qmix.rnn_hidden_dim=8 qmix.mixer=qplex" +
+                      common,
+                  &err) == 0);
+  CHECK(has(slurp(qplex / "log.txt"), "QPLEX from scratch"));
+  CHECK(has(slurp(qplex / "config.toml"), "mixer = \"qplex\""));
+  CHECK(run_exe("finetune --from " + pre.string() + " --run-dir " + (tmp.path / "mixed").string() +
+                    " run.t_max=200 qmix.mixer=qplex" + common,
+                &err) == 2);
+  CHECK(has(err, "qmix.mixer = qmix, this run qplex"));
+  CHECK_FALSE(fs::exists(tmp.path / "mixed"));
 
   // Errors name the problem and leave no run directory behind.
   const fs::path bad = tmp.path / "bad";

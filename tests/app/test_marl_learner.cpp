@@ -1,5 +1,5 @@
-// The QMIX learner: TD(lambda) targets, the loss gradient, learning a cooperative game, and a
-// resumed trainer continuing exactly as an uninterrupted one.
+// The QMIX learner (QMIX's and QPLEX's mixer): TD(lambda) targets, the loss gradient, learning
+// a cooperative game, and a resumed trainer continuing exactly as an uninterrupted one.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -54,14 +54,14 @@ marl::QmixConfig tiny_config() {
 }
 
 marl::Batch collect(envs::MultiAgentEnv& env, const marl::QmixLearner& learner, int episodes, std::uint64_t seed,
-                    int hidden) {
+                    int hidden, double epsilon = 0.5) {
   std::mt19937_64 rng(seed);
   marl::Controller ctl(env.spec(), learner.layout(), hidden);
   std::vector<marl::Episode> eps(static_cast<std::size_t>(episodes), marl::Episode(env.spec()));
   std::vector<const marl::Episode*> ptr;
   for (auto& e : eps) {
     marl::RolloutOptions o;
-    o.epsilon = 0.5;
+    o.epsilon = epsilon;
     marl::run_episode(env, learner.agent(), ctl, o, rng, e);
     e.reward[0] += 0.5f;  // non-trivial targets
     ptr.push_back(&e);
@@ -70,19 +70,20 @@ marl::Batch collect(envs::MultiAgentEnv& env, const marl::QmixLearner& learner, 
   marl::gather_batch(ptr, b);
   return b;
 }
-}  // namespace
 
-TEST_CASE("marl: the QMIX loss gradient matches finite differences through mixer, GRU and fc layers") {
-  test::CueGame env(3, 4, 7);
-  const marl::QmixConfig cfg = tiny_config();
-  marl::QmixLearner learner(env.spec(), cfg, 42);
-  // Make the online networks differ from the targets, as after some training.
-  for (nn::Parameter* p : learner.parameters()) p->value *= 1.3f;
-  const marl::Batch batch = collect(env, learner, 4, 1, cfg.rnn_hidden_dim);
+struct GradientCheck {
+  int checked = 0, bad = 0, kinked = 0;
+};
+
+// Central differences of the learner's loss in 4 random entries of every parameter that
+// `include` accepts, against the gradient compute_gradients left there.
+template <class Include>
+GradientCheck check_loss_gradient(marl::QmixLearner& learner, const marl::Batch& batch, Include include) {
   learner.compute_gradients(batch);
   std::mt19937_64 pick(3);
-  int checked = 0, bad = 0, kinked = 0;
+  GradientCheck out;
   for (nn::Parameter* p : learner.parameters()) {
+    if (!include(p->name)) continue;
     const nn::Matrix g = p->grad;
     for (int k = 0; k < 4; ++k) {
       const Eigen::Index i = std::uniform_int_distribution<Eigen::Index>(0, p->value.size() - 1)(pick);
@@ -103,23 +104,73 @@ TEST_CASE("marl: the QMIX loss gradient matches finite differences through mixer
         return std::abs(x - y) <= rel * std::max(std::abs(x), std::abs(y)) + 2e-4;
       };
       if (!close(fd, fd_half, 5e-3)) {
-        ++kinked;
+        ++out.kinked;
         continue;
       }
-      ++checked;
+      ++out.checked;
       if (!close(fd, an, 2e-2)) {
-        ++bad;
+        ++out.bad;
         MESSAGE(p->name << "[" << i << "]: analytic " << an << " vs finite difference " << fd);
       }
     }
   }
-  MESSAGE(checked << " entries checked, " << kinked << " skipped near a kink");
-  CHECK(checked >= 40);
-  CHECK(kinked <= checked / 5);
-  CHECK(bad == 0);
+  MESSAGE(out.checked << " entries checked, " << out.kinked << " skipped near a kink");
+  return out;
 }
 
-TEST_CASE("marl: QMIX learns a cooperative cue game far above random play") {
+bool any_name(const std::string&) { return true; }
+bool attention_head(const std::string& name) { return name.find("si_weight") != std::string::npos; }
+
+}  // namespace
+
+TEST_CASE("marl: the QMIX loss gradient matches finite differences through mixer, GRU and fc layers") {
+  test::CueGame env(3, 4, 7);
+  const marl::QmixConfig cfg = tiny_config();
+  marl::QmixLearner learner(env.spec(), cfg, 42);
+  // Make the online networks differ from the targets, as after some training.
+  for (nn::Parameter* p : learner.parameters()) p->value *= 1.3f;
+  const marl::Batch batch = collect(env, learner, 4, 1, cfg.rnn_hidden_dim);
+  const GradientCheck c = check_loss_gradient(learner, batch, any_name);
+  CHECK(c.checked >= 40);
+  CHECK(c.kinked <= c.checked / 5);
+  CHECK(c.bad == 0);
+}
+
+TEST_CASE("marl: the QPLEX loss gradient matches finite differences (the advantage's gradient stopped)") {
+  test::CueGame env(3, 4, 7);
+  marl::QmixConfig cfg = tiny_config();
+  cfg.mixer = marl::MixerKind::Qplex;
+  cfg.qplex_kernels = 2;
+  cfg.qplex_adv_embed = 6;
+  marl::QmixLearner learner(env.spec(), cfg, 42);
+  for (nn::Parameter* p : learner.parameters()) p->value *= 1.3f;
+  // pymarl2 stops the gradient of A_i = w_i (Q_i - max Q_i), so the loss's true derivative
+  // differs from the learner's wherever A != 0 - except in the attention heads, which A does not
+  // depend on. Greedy episodes make every A zero (and keep it zero under small changes), so there
+  // the whole gradient is checked; exploring ones check the heads, which then learn.
+  SUBCASE("greedy episodes: every parameter") {
+    const marl::Batch batch = collect(env, learner, 4, 1, cfg.rnn_hidden_dim, 0.0);
+    const GradientCheck c = check_loss_gradient(learner, batch, any_name);
+    CHECK(c.checked >= 60);
+    CHECK(c.kinked <= c.checked / 5);
+    CHECK(c.bad == 0);
+    for (nn::Parameter* p : learner.parameters())
+      if (attention_head(p->name)) CHECK(p->grad.isZero(0));
+  }
+  SUBCASE("exploring episodes: the attention heads") {
+    const marl::Batch batch = collect(env, learner, 4, 1, cfg.rnn_hidden_dim, 1.0);
+    const GradientCheck c = check_loss_gradient(learner, batch, attention_head);
+    CHECK(c.checked >= 30);
+    CHECK(c.kinked <= c.checked / 5);
+    CHECK(c.bad == 0);
+    double head_grad = 0.0;
+    for (nn::Parameter* p : learner.parameters())
+      if (attention_head(p->name)) head_grad += p->grad.squaredNorm();
+    CHECK(head_grad > 1e-8);
+  }
+}
+
+TEST_CASE("marl: QMIX and QPLEX learn a cooperative cue game far above random play") {
   marl::QmixConfig cfg = tiny_config();
   cfg.rnn_hidden_dim = 16;
   cfg.batch_size = 16;
@@ -127,19 +178,28 @@ TEST_CASE("marl: QMIX learns a cooperative cue game far above random play") {
   cfg.lr = 5e-3;
   cfg.epsilon_anneal_time = 1500;
   cfg.target_update_interval = 20;
-  marl::QmixTrainer trainer(std::make_unique<test::CueGame>(2, 3, 1), std::make_unique<test::CueGame>(2, 3, 2), cfg, 9);
-  const double before = trainer.test(100).return_mean;
-  while (trainer.episodes() < 900) trainer.train_episode();
-  const marl::TestInfo after = trainer.test(100);
-  MESSAGE("greedy return before " << before << ", after " << after.return_mean << " (max 3, random ~0.33)");
-  CHECK(after.return_mean >= 2.7);
-  CHECK(trainer.learner().updates() == 900 - 16 + 1);
+  for (const marl::MixerKind mixer : {marl::MixerKind::Qmix, marl::MixerKind::Qplex}) {
+    const bool qplex = mixer == marl::MixerKind::Qplex;
+    CAPTURE(qplex);
+    cfg.mixer = mixer;
+    marl::QmixTrainer trainer(std::make_unique<test::CueGame>(2, 3, 1), std::make_unique<test::CueGame>(2, 3, 2), cfg,
+                              9);
+    const double before = trainer.test(100).return_mean;
+    while (trainer.episodes() < 900) trainer.train_episode();
+    const marl::TestInfo after = trainer.test(100);
+    MESSAGE(std::string(qplex ? "QPLEX" : "QMIX") << ": greedy return before " << before << ", after " << after.return_mean
+                                       << " (max 3, random ~0.33)");
+    CHECK(after.return_mean >= 2.7);
+    CHECK(trainer.learner().updates() == 900 - 16 + 1);
+  }
 }
 
 TEST_CASE("marl: a trainer restored from a checkpoint continues exactly as an uninterrupted one") {
   marl::QmixConfig cfg = tiny_config();
   cfg.target_update_interval = 7;
   cfg.epsilon_anneal_time = 200;
+  SUBCASE("QMIX") {}
+  SUBCASE("QPLEX") { cfg.mixer = marl::MixerKind::Qplex; }
   auto make = [&] {
     return std::make_unique<marl::QmixTrainer>(std::make_unique<test::CueGame>(2, 3, 5),
                                                std::make_unique<test::CueGame>(2, 3, 6), cfg, 17);

@@ -3,7 +3,6 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <functional>
 #include <random>
 
 #include "nn/mixer.hpp"
@@ -14,25 +13,6 @@ using spd::nn::Matrix;
 using spd::nn::QMixer;
 
 using namespace spd::test;
-
-namespace {
-
-// Shifts each bias of `lin` (by multiples of margin) until column j of values() - which moves
-// one for one with bias j - stays at least `margin` from 0 in every row: finite differences
-// must not straddle the kinks of ReLU and |.| (or ELU's jump in curvature).
-void clear_of_zero(Linear& lin, const std::function<Matrix()>& values, float margin) {
-  for (Eigen::Index j = 0; j < lin.out_features(); ++j) {
-    const float b0 = lin.bias.value(0, j);
-    for (int k = 0; k < 64; ++k) {
-      const int step = (k + 1) / 2 * (k % 2 == 0 ? -1 : 1);  // 0, +1, -1, +2, -2, ...
-      lin.bias.value(0, j) = b0 + static_cast<float>(step) * margin;
-      if (values().col(j).cwiseAbs().minCoeff() >= margin) break;
-      REQUIRE(k < 63);
-    }
-  }
-}
-
-}  // namespace
 
 TEST_CASE("nn: QMixer matches pymarl2's nmix Mixer") {
   // Reference values: tests/app/data/gen_nn_reference.py (torch 1.13), mixer_case().

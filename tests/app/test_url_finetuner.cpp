@@ -117,14 +117,14 @@ TEST_CASE("url: a learner starts from a pretrained one's agent, and optionally i
     std::istringstream in(blob.str());
     l.start_from(in, false, false);
     CHECK(same(l.agent().parameters(), source.agent().parameters()));
-    CHECK_FALSE(same(l.mixer().parameters(), source.mixer().parameters()));
+    CHECK_FALSE(same(l.mixer_parameters(), source.mixer_parameters()));
   }
   {
     marl::QmixLearner l(spec, finetune_qmix(), 6);
     std::istringstream in(blob.str());
     l.start_from(in, true, true);
     CHECK(same(l.agent().parameters(), source.agent().parameters()));
-    CHECK(same(l.mixer().parameters(), source.mixer().parameters()));
+    CHECK(same(l.mixer_parameters(), source.mixer_parameters()));
     CHECK(state(l) == state(source));  // agent, mixer, both targets, optimiser: all equal
   }
   {

@@ -119,14 +119,21 @@ class Mixer(torch.nn.Module):
         return y.view(b, t, -1)
 
 
-def mixer_case():
-    n, S, E, Hy, N = 3, 4, 3, 5, 4
-    mixer = Mixer(n, S, E, Hy)
-    params = list(mixer.named_parameters())
+def fill_parameters(module):
+    """Parameter i (in named_parameters order) = formula(rows, cols, 0.5, 2 + 0.1 i); returns
+    the (name, parameter) list."""
+    params = list(module.named_parameters())
     with torch.no_grad():
         for i, (_, p) in enumerate(params):
             rows, cols = (p.shape[0], p.shape[1]) if p.dim() == 2 else (1, p.shape[0])
             p.copy_(formula(rows, cols, 0.5, 2.0 + 0.1 * i).reshape(p.shape))
+    return params
+
+
+def mixer_case():
+    n, S, E, Hy, N = 3, 4, 3, 5, 4
+    mixer = Mixer(n, S, E, Hy)
+    params = fill_parameters(mixer)
     q = formula(N, n, 1.0, 3.0).requires_grad_()
     s = formula(N, S, 1.0, 3.1)
     y = mixer(q.view(1, N, n), s.view(1, N, S)).reshape(N, 1)
@@ -136,6 +143,70 @@ def mixer_case():
     emit("kMixerQtot", y)
     emit("kMixerDq", q.grad)
     emit("kMixerGrads", torch.cat([p.grad.reshape(-1) for _, p in params]))
+
+
+def sequential(widths):
+    """torch's Sequential(Linear, ReLU, ..., Linear), or a bare Linear for one layer."""
+    layers = []
+    for j in range(len(widths) - 1):
+        if j > 0:
+            layers.append(torch.nn.ReLU())
+        layers.append(torch.nn.Linear(widths[j], widths[j + 1]))
+    return layers[0] if len(layers) == 1 else torch.nn.Sequential(*layers)
+
+
+class DuplexMixer(torch.nn.Module):
+    """The QPLEX mixer as pymarl2's learner evaluates it (docs/qmix.md): the value part
+    sum_i (w_i q_i + v_i) plus, from a second call, the advantage part
+    sum_i stopgrad(w_i (q_i - max_i)) (lambda_i - 1), lambda from K attention heads."""
+
+    def __init__(self, n, S, A, hyper, kernels, adv_layers, adv_embed):
+        super().__init__()
+        self.n = n
+        self.hyper_w_final = sequential([S, hyper, n])
+        self.V = sequential([S, hyper, n])
+        mid = [adv_embed] * (adv_layers - 1)
+        self.si_weight = torch.nn.Module()
+        self.si_weight.key_extractors = torch.nn.ModuleList([sequential([S] + mid + [1]) for _ in range(kernels)])
+        self.si_weight.agents_extractors = torch.nn.ModuleList([sequential([S] + mid + [n]) for _ in range(kernels)])
+        self.si_weight.action_extractors = torch.nn.ModuleList(
+            [sequential([S + n * A] + mid + [n]) for _ in range(kernels)])
+
+    def heads(self, s, u):
+        x = torch.cat([s, u], dim=1)
+        lam = 0
+        for key, agents, action in zip(self.si_weight.key_extractors, self.si_weight.agents_extractors,
+                                       self.si_weight.action_extractors):
+            lam = lam + (key(s).abs() + 1e-10) * torch.sigmoid(agents(s)) * torch.sigmoid(action(x))
+        return lam
+
+    def forward(self, q, s, u, max_q):
+        w = self.hyper_w_final(s).abs() + 1e-10
+        v = self.V(s)
+        value = (w * q + v).sum(dim=1, keepdim=True)
+        adv = ((w * q + v) - (w * max_q + v)).detach()
+        return value + (adv * (self.heads(s, u) - 1.0)).sum(dim=1, keepdim=True)
+
+
+def duplex_mixer_case():
+    n, S, A, hyper, kernels, layers, embed, N = 3, 4, 2, 5, 2, 2, 3, 4
+    mixer = DuplexMixer(n, S, A, hyper, kernels, layers, embed)
+    params = fill_parameters(mixer)
+    q = formula(N, n, 1.0, 3.0).requires_grad_()
+    s = formula(N, S, 1.0, 3.1)
+    u = torch.zeros(N, n * A)
+    for r in range(N):
+        for i in range(n):
+            u[r, i * A + (r + i) % A] = 1.0
+    max_q = q.detach() + formula(N, n, 0.5, 3.3).abs()
+    y = mixer(q, s, u, max_q)
+    loss_of(y, formula(N, 1, 1.0, 3.2)).backward()
+    print("// QPLEX DuplexMixer(n 3, state 4, actions 2, hypernet 5, kernels 2, adv layers 2, adv embed 3), N = 4;")
+    print("// u[r, i A + (r + i) % A] = 1, max_q = q + |formula(N, n, 0.5, 3.3)|; parameters in order:")
+    print("// " + " ".join(name for name, _ in params))
+    emit("kDuplexQtot", y)
+    emit("kDuplexDq", q.grad)
+    emit("kDuplexGrads", torch.cat([p.grad.reshape(-1) for _, p in params]))
 
 
 def optimiser_case(name, make, steps=3):
@@ -177,5 +248,6 @@ if __name__ == "__main__":
     elu_case()
     gru_case()
     mixer_case()
+    duplex_mixer_case()
     optimiser_cases()
     clip_case()
