@@ -34,6 +34,7 @@
 #include "cli/replay_command.hpp"
 #include "cli/run_dir.hpp"
 #include "cli/train_command.hpp"
+#include "url/parallel_skills.hpp"
 
 namespace fs = std::filesystem;
 using namespace spd::cli;
@@ -113,12 +114,9 @@ void stop_all_on(spd::ProcessGroup& group, const std::function<void()>& rank0_ch
 
 // The number of processes fits the configuration (checked on every process alike).
 void check_processes(const AppConfig& config, const spd::ProcessGroup& group) {
-  const int R = group.size(), Z = config.url.skills;
-  if (config.url.schedule != spd::url::SkillSchedule::Rounds)
-    throw AllRanksError("mpirun -n " + std::to_string(R) + " needs url.schedule=rounds (sequential plays one skill at a time)");
-  if (R > Z)
-    throw AllRanksError("mpirun -n " + std::to_string(R) + " for " + std::to_string(Z) +
-                        " skills: each process plays at least one skill (url.skills), so run at most -n " + std::to_string(Z));
+  const std::string why =
+      spd::url::processes_problem(config.url, group.size(), "mpirun -n " + std::to_string(group.size()));
+  if (!why.empty()) throw AllRanksError(why);
 }
 
 // The configuration, built by every process from the same arguments; a problem on any stops all

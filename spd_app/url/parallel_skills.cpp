@@ -10,6 +10,15 @@
 
 namespace spd::url {
 
+std::string processes_problem(const UrlConfig& url, int processes, const std::string& who) {
+  if (processes > 1 && url.schedule != SkillSchedule::Rounds)
+    return who + ": url.schedule must be rounds (sequential plays one skill at a time)";
+  if (processes > url.skills)
+    return who + ": each process plays at least one skill, and there are only " + std::to_string(url.skills) +
+           " (url.skills); use at most " + std::to_string(url.skills) + " processes";
+  return {};
+}
+
 std::uint64_t stream_seed(std::uint64_t seed, int skill) {
   std::uint64_t x = seed + 0x9E3779B97F4A7C15ull * (std::uint64_t(skill) + 1);
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;

@@ -7,14 +7,21 @@
 #include <functional>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "envs/env.hpp"
 #include "marl/agent_network.hpp"
 #include "marl/controller.hpp"
 #include "marl/episode.hpp"
+#include "url/url_config.hpp"
 
 namespace spd::url {
+
+// Why `processes` processes cannot share the skills of `url` (empty when they can): more than
+// one needs the rounds schedule, and each must own at least one skill. `who` names the
+// processes at the start of the message (e.g. "mpirun -n 4").
+std::string processes_problem(const UrlConfig& url, int processes, const std::string& who);
 
 // Skill z's own seed (splitmix64 of the run's seed and z): its streams are its own, whoever plays it.
 std::uint64_t stream_seed(std::uint64_t seed, int skill);

@@ -69,13 +69,8 @@ Pretrainer::~Pretrainer() = default;
 
 void Pretrainer::check_rounds_setup() const {
   const int R = group_->size();
-  if (R > 1 && url_.schedule != SkillSchedule::Rounds)
-    throw std::invalid_argument("Pretrainer: " + std::to_string(R) +
-                                " processes need url.schedule = rounds (sequential plays one skill at a time)");
-  if (R > url_.skills)
-    throw std::invalid_argument("Pretrainer: " + std::to_string(R) + " processes for " + std::to_string(url_.skills) +
-                                " skills (url.skills): each process plays at least one skill, so run at most " +
-                                std::to_string(url_.skills));
+  const std::string why = processes_problem(url_, R, "Pretrainer: " + std::to_string(R) + " processes");
+  if (!why.empty()) throw std::invalid_argument(why);
 }
 
 const marl::RnnAgent& Pretrainer::agent(int skill) const { return skills_.at(std::size_t(skill)).learner->agent(); }
@@ -151,18 +146,7 @@ SkillEpisode Pretrainer::train_episode() {
   SkillEpisode& out = played.report;
   t_env_ += out.steps;
   ++episode_;
-  marl::Team& s = skills_[std::size_t(current_)];
-  if (out.reward.rewarded) {
-    s.buffer->insert(main_->episode);
-    out.inserted = true;
-  }
-  if (s.buffer->can_sample(qmix_.batch_size)) {
-    const double t0 = now_s();
-    s.buffer->sample(qmix_.batch_size, main_->rng, main_->batch);
-    out.stats = s.learner->train(main_->batch, episode_);
-    out.trained = true;
-    played.times.learn_s += now_s() - t0;
-  }
+  store_and_train(current_, *main_, episode_, played);
   times_ += played.times;
   return out;
 }
@@ -170,6 +154,11 @@ SkillEpisode Pretrainer::train_episode() {
 RoundEpisode Pretrainer::train_in_round(int skill, long long episode_number) {
   SkillStream& st = streams_[std::size_t(skill)];
   RoundEpisode played = play(skill, Phase{schedule_.at(t_env_), true, false}, st);
+  store_and_train(skill, st, episode_number, played);
+  return played;
+}
+
+void Pretrainer::store_and_train(int skill, SkillStream& st, long long episode_number, RoundEpisode& played) {
   SkillEpisode& out = played.report;
   marl::Team& s = skills_[std::size_t(skill)];
   if (out.reward.rewarded) {
@@ -183,7 +172,6 @@ RoundEpisode Pretrainer::train_in_round(int skill, long long episode_number) {
     out.trained = true;
     played.times.learn_s += now_s() - t0;
   }
-  return played;
 }
 
 // Every process feeds the round's steps to its caches in skill order, so all caches stay equal.

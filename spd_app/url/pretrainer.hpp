@@ -85,6 +85,9 @@ class Pretrainer {
   void check_rounds_setup() const;
   RoundEpisode play(int skill, const Phase& phase, SkillStream& s);
   RoundEpisode train_in_round(int skill, long long episode_number);
+  // The learning half of a skill's episode (both schedules): the skill's buffer takes the
+  // episode when it was rewarded, and the skill trains once when its buffer holds a batch.
+  void store_and_train(int skill, SkillStream& st, long long episode_number, RoundEpisode& played);
   int next_skill();
   int owner_of(int skill) const { return skill % group_->size(); }
   void observe_round(const std::vector<RoundEpisode>& episodes, bool end_episodes);

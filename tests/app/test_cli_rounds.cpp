@@ -119,10 +119,10 @@ TEST_CASE("cli: mpirun errors name the problem: more ranks than skills, the sequ
   const fs::path dir = tmp.path / "r";
   auto status = [&](int ranks, std::vector<std::string> args) { return run_mpi(ranks, std::move(args), tmp.path / "err.log"); };
   CHECK(status(4, rounds_run(dir, {"run.threads=1"})) == 2);
-  CHECK(has(slurp(tmp.path / "err.log"), "mpirun -n 4 for 3 skills"));
+  CHECK(has(slurp(tmp.path / "err.log"), "mpirun -n 4: each process plays at least one skill, and there are only 3"));
   CHECK_FALSE(fs::exists(dir));  // refused before anything was written
   CHECK(status(2, rounds_run(dir, {"url.schedule=sequential"})) == 2);
-  CHECK(has(slurp(tmp.path / "err.log"), "needs url.schedule=rounds"));
+  CHECK(has(slurp(tmp.path / "err.log"), "mpirun -n 2: url.schedule must be rounds"));
   CHECK(status(2, {"train", "--env", "mpe_tag", "--run-dir", dir.string()}) == 2);
   CHECK(has(slurp(tmp.path / "err.log"), "only `spd_app pretrain`"));
   CHECK_FALSE(fs::exists(dir));

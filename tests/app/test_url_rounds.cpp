@@ -217,12 +217,12 @@ TEST_CASE("url: rounds set-ups that cannot work are refused by name") {
   MemoryGroup g4(4);
   MemoryGroup::Rank r0(g4, 0);
   CHECK_THROWS_WITH_AS(url::Pretrainer(mpe(), tiny_qmix(), rounds_url(url::Algorithm::Spd), 1, &r0),
-                       doctest::Contains("4 processes for 3 skills"), std::invalid_argument);
+                       doctest::Contains("4 processes: each process plays at least one skill, and there are only 3"), std::invalid_argument);
   MemoryGroup g2(2);
   MemoryGroup::Rank s0(g2, 0);
   url::UrlConfig seq = rounds_url(url::Algorithm::Spd);
   seq.schedule = url::SkillSchedule::Sequential;
-  CHECK_THROWS_WITH_AS(url::Pretrainer(mpe(), tiny_qmix(), seq, 1, &s0), doctest::Contains("need url.schedule = rounds"),
+  CHECK_THROWS_WITH_AS(url::Pretrainer(mpe(), tiny_qmix(), seq, 1, &s0), doctest::Contains("2 processes: url.schedule must be rounds"),
                        std::invalid_argument);
 }
 
