@@ -30,11 +30,11 @@
 #include "cli/mpi_processes.hpp"
 #include "cli/plot_command.hpp"
 #include "cli/pretrain_command.hpp"
+#include "cli/rank_agreement.hpp"
 #include "cli/render.hpp"
 #include "cli/replay_command.hpp"
 #include "cli/run_dir.hpp"
 #include "cli/train_command.hpp"
-#include "url/parallel_skills.hpp"
 
 namespace fs = std::filesystem;
 using namespace spd::cli;
@@ -97,44 +97,6 @@ int train_command(const RunArgs& args) {
     return run_train(config, dir, false);
   }
   return run_train(resume_config(args.run_dir, args.src.config_file, args.src.env, args.src.overrides), args.run_dir, true);
-}
-
-// Under several processes: the problem rank 0 found (empty: none), on every process, as an
-// AllRanksError, so that all stop together.
-void stop_all_on(spd::ProcessGroup& group, const std::function<void()>& rank0_check) {
-  std::string why;
-  if (group.rank() == 0) try {
-      rank0_check();
-    } catch (const UsageError& e) {
-      why = e.what();
-    }
-  why = group.broadcast(why, 0);
-  if (!why.empty()) throw AllRanksError(why);
-}
-
-// The number of processes fits the configuration (checked on every process alike).
-void check_processes(const AppConfig& config, const spd::ProcessGroup& group) {
-  const std::string why =
-      spd::url::processes_problem(config.url, group.size(), "mpirun -n " + std::to_string(group.size()));
-  if (!why.empty()) throw AllRanksError(why);
-}
-
-// The configuration, built by every process from the same arguments; a problem on any stops all
-// (each process says whether it has one, so none waits for another that gave up).
-AppConfig config_on_all(spd::ProcessGroup* group, const std::function<AppConfig()>& build) {
-  if (!group) return build();
-  AppConfig config;
-  std::string why;
-  try {
-    config = build();
-    check_processes(config, *group);
-  } catch (const UsageError& e) {
-    why = e.what();
-  }
-  const std::vector<std::string> all = group->allgather(why);
-  for (std::size_t r = 0; r < all.size(); ++r)
-    if (!all[r].empty()) throw AllRanksError(r == 0 ? all[r] : "rank " + std::to_string(r) + ": " + all[r]);
-  return config;
 }
 
 // group: the MPI ranks of the run (null: this process alone).
