@@ -25,6 +25,7 @@ set(GWOT_SOURCES
   src/graph_structure.cpp
   src/graph_generators.cpp
   src/graph_matching.cpp
+  src/matching_metrics.cpp
   src/batched.cpp
   src/graph_set.cpp
 )

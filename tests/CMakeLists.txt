@@ -14,6 +14,7 @@ add_executable(gwot_tests
   test_gromov_barycenter.cpp
   test_graph.cpp
   test_graph_io.cpp
+  test_matching_metrics.cpp
   test_batched.cpp
   test_enum_names.cpp
   test_fuzz_regressions.cpp

@@ -162,12 +162,6 @@ TEST_CASE("round_plan: greedy (S-GWL) versus optimal assignment") {
   CHECK(gwot::round_plan(R.transpose(), gwot::MatchingRounding::Greedy) == std::vector<Index>{2, 1});
 }
 
-TEST_CASE("node_correctness") {
-  CHECK(gwot::node_correctness({0, 1, 2, 3}, {0, 1, 3, 2}) == 0.5);
-  CHECK(gwot::node_correctness({2, 0, 1}, {2, 0, 1}) == 1.0);
-  CHECK(contains(message_of([] { (void)gwot::node_correctness({0}, {0, 1}); }), "correspondence"));
-  CHECK(contains(message_of([] { (void)gwot::node_correctness({}, {}); }), "truth"));
-}
 
 // --- graph matching -------------------------------------------------------------------------
 

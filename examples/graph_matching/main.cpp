@@ -135,7 +135,10 @@ int main(int argc, char** argv) try {
     std::printf("%s\n", r.message.c_str());
     if (!truth_path.empty()) {
       const auto truth = gwot::read_index_file(truth_path);
-      std::printf("node correctness %.2f %%\n", 100.0 * gwot::node_correctness(r.correspondence, truth));
+      std::printf("node correctness %.2f %%, twin-aware %.2f %%, edge correctness %.2f %%\n",
+                  100.0 * gwot::node_correctness(r.correspondence, truth),
+                  100.0 * gwot::twin_aware_node_correctness(r.correspondence, truth, gwot::structural_twin_classes(A)),
+                  100.0 * gwot::edge_correctness(A, B, r.correspondence));
     } else {
       for (std::size_t i = 0; i < r.correspondence.size(); ++i)
         std::printf("%zu %lld\n", i, (long long)r.correspondence[i]);
@@ -146,7 +149,8 @@ int main(int argc, char** argv) try {
 
   if (synthetic) {
     print_options(opt);
-    std::printf("%-10s %6s %6s %10s %8s %10s\n", "graph", "nodes", "noise", "NC (%)", "time (s)", "GW");
+    std::printf("%-10s %6s %6s %10s %14s %8s %8s %10s\n", "graph", "nodes", "noise", "NC (%)", "twin NC (%)",
+                "EC (%)", "time (s)", "GW");
     for (int kind = 0; kind < 2; ++kind) {
       const auto G = kind == 0 ? gwot::barabasi_albert_graph(n_synth, 4, seed)
                                : gwot::stochastic_block_model(n_synth, 8, 40.0 / double(n_synth),
@@ -156,9 +160,10 @@ int main(int argc, char** argv) try {
         const auto perm = gwot::random_permutation(n_synth, seed + 200 + level);
         const auto H = gwot::permute_graph(noisy, perm);
         const auto r = gwot::match_graphs(G, H, opt);
-        std::printf("%-10s %6ld %5d%% %10.2f %8.2f %10.4g\n", kind == 0 ? "BA(m=4)" : "SBM(k=8)",
-                    n_synth, level, 100.0 * gwot::node_correctness(r.correspondence, perm), r.seconds,
-                    r.gw_value);
+        std::printf("%-10s %6ld %5d%% %10.2f %14.2f %8.2f %8.2f %10.4g\n", kind == 0 ? "BA(m=4)" : "SBM(k=8)",
+                    n_synth, level, 100.0 * gwot::node_correctness(r.correspondence, perm),
+                    100.0 * gwot::twin_aware_node_correctness(r.correspondence, perm, gwot::structural_twin_classes(G)),
+                    100.0 * gwot::edge_correctness(G, H, r.correspondence), r.seconds, r.gw_value);
         std::fflush(stdout);
       }
     }
@@ -176,11 +181,13 @@ int main(int argc, char** argv) try {
     return 1;
   }
   const auto clean = gwot::read_matrix_market(fs::path(ppi_dir) / "yeast_clean.mtx");
-  std::printf("yeast_clean: %lld nodes, %lld stored entries, %lld edges\n", (long long)clean.rows(),
-              (long long)clean.nonZeros(), (long long)gwot::count_edges(clean));
+  const std::vector<gwot::Index> twins = gwot::structural_twin_classes(clean);
+  std::printf("yeast_clean: %lld nodes, %lld stored entries, %lld edges, %lld structural-twin classes\n",
+              (long long)clean.rows(), (long long)clean.nonZeros(), (long long)gwot::count_edges(clean),
+              (long long)gwot::count_classes(twins));
   print_options(opt);
-  std::printf("%-6s %10s %10s %10s %9s %7s %12s %8s  %s\n", "noise", "NC (%)", "GWL (%)", "S-GWL (%)",
-              "time (s)", "iters", "GW", "EC (%)", "status");
+  std::printf("%-6s %10s %12s %10s %10s %9s %7s %12s %8s %12s  %s\n", "noise", "NC (%)", "twin NC (%)", "GWL (%)",
+              "S-GWL (%)", "time (s)", "iters", "GW", "EC (%)", "overlap (%)", "status");
   double total = 0;
   for (const auto& ref : kReference) {
     if (!levels_arg.empty() && levels_arg.find(ref.level) == std::string::npos) continue;
@@ -189,12 +196,15 @@ int main(int argc, char** argv) try {
     const auto truth = gwot::read_index_file(base + ".truth");
     const auto r = gwot::match_graphs(clean, noisy, opt);
     const double nc = 100.0 * gwot::node_correctness(r.correspondence, truth);
+    const double twin_nc = 100.0 * gwot::twin_aware_node_correctness(r.correspondence, truth, twins);
+    const double ec = 100.0 * gwot::edge_correctness(clean, noisy, r.correspondence);
     total += r.seconds;
     // Edge overlap of the answer relative to that of the true correspondence.
     const auto C1 = gwot::symmetrize(clean), C2 = gwot::symmetrize(noisy);
-    const double ec = 100.0 * gwot::edge_overlap(C1, C2, r.correspondence) / gwot::edge_overlap(C1, C2, truth);
-    std::printf("+%s%%  %10.2f %10.1f %10.1f %9.2f %7d %12.6g %8.2f  %s\n", ref.level, nc, ref.gwl, ref.sgwl,
-                r.seconds, r.iterations, r.gw_value, ec, std::string(gwot::to_string(r.status)).c_str());
+    const double overlap = 100.0 * gwot::edge_overlap(C1, C2, r.correspondence) / gwot::edge_overlap(C1, C2, truth);
+    std::printf("+%s%%  %10.2f %12.2f %10.1f %10.1f %9.2f %7d %12.6g %8.2f %12.2f  %s\n", ref.level, nc, twin_nc,
+                ref.gwl, ref.sgwl, r.seconds, r.iterations, r.gw_value, ec, overlap,
+                std::string(gwot::to_string(r.status)).c_str());
     std::fflush(stdout);
   }
   std::printf("total time %.2f s (GWL reference: about 150-200 s per pair, S-GWL about 40 s)\n", total);

@@ -231,15 +231,6 @@ Index refine_correspondence(const SparseMatrix<double>& C1, const SparseMatrix<d
   return swaps;
 }
 
-double node_correctness(const std::vector<Index>& correspondence, const std::vector<Index>& truth) {
-  if (truth.empty()) detail::throw_invalid_arg("node_correctness", "truth", "is empty");
-  detail::require_size("node_correctness", "correspondence", Index(correspondence.size()),
-                       Index(truth.size()), "the size of truth");
-  Index ok = 0;
-  for (std::size_t i = 0; i < truth.size(); ++i) ok += correspondence[i] == truth[i] ? 1 : 0;
-  return double(ok) / double(truth.size());
-}
-
 namespace {
 
 using Clock = std::chrono::steady_clock;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gwot/graph_structure.hpp"
+#include "graph_neighbours.hpp"
 #include "validate.hpp"
 
 namespace gwot {
@@ -21,31 +22,10 @@ SparseMatrix<Scalar> symmetrize(const SparseMatrix<Scalar>& A) {
   return S;
 }
 
-namespace {
-/// Neighbour lists of the undirected pattern: j != i with A_ij != 0 or A_ji != 0.
-template <class Scalar>
-std::vector<std::vector<Index>> neighbours(const SparseMatrix<Scalar>& A, const char* fn) {
-  if (A.rows() != A.cols())
-    detail::throw_invalid_arg(fn, "A", "is not square (" + std::to_string(A.rows()) + " x " +
-                                           std::to_string(A.cols()) + ")");
-  std::vector<std::vector<Index>> nb(static_cast<std::size_t>(A.rows()));
-  for (Index k = 0; k < A.outerSize(); ++k)
-    for (typename SparseMatrix<Scalar>::InnerIterator it(A, k); it; ++it)
-      if (it.value() != Scalar(0) && it.row() != it.col()) {
-        nb[std::size_t(it.row())].push_back(it.col());
-        nb[std::size_t(it.col())].push_back(it.row());
-      }
-  for (auto& v : nb) {
-    std::sort(v.begin(), v.end());
-    v.erase(std::unique(v.begin(), v.end()), v.end());
-  }
-  return nb;
-}
-}  // namespace
 
 template <class Scalar>
 Index count_edges(const SparseMatrix<Scalar>& A) {
-  const auto nb = neighbours(A, "count_edges");
+  const auto nb = detail::neighbours(A, "count_edges");
   Index s = 0;
   for (const auto& v : nb) s += Index(v.size());
   return s / 2;
@@ -53,7 +33,7 @@ Index count_edges(const SparseMatrix<Scalar>& A) {
 
 template <class Scalar>
 Vector<double> degrees(const SparseMatrix<Scalar>& A) {
-  const auto nb = neighbours(A, "degrees");
+  const auto nb = detail::neighbours(A, "degrees");
   Vector<double> d(A.rows());
   for (Index i = 0; i < A.rows(); ++i) d(i) = double(nb[std::size_t(i)].size());
   return d;

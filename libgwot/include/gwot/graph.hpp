@@ -3,6 +3,7 @@
 //   gwot/graph_structure.hpp   symmetrisation, edges, degrees, node weights
 //   gwot/graph_generators.hpp  seeded synthetic graphs, relabelling
 //   gwot/graph_matching.hpp    graph matching (GWL / S-GWL proximal GW and rounding)
+//   gwot/matching_metrics.hpp  node and edge correctness, structural-twin classes
 // Each can be included alone.
 #pragma once
 
@@ -10,3 +11,4 @@
 #include "gwot/graph_io.hpp"
 #include "gwot/graph_matching.hpp"
 #include "gwot/graph_structure.hpp"
+#include "gwot/matching_metrics.hpp"

@@ -39,6 +39,7 @@
 #include "gwot/error.hpp"
 #include "gwot/graph_structure.hpp"
 #include "gwot/gromov.hpp"
+#include "gwot/matching_metrics.hpp"
 #include "gwot/status.hpp"
 #include "gwot/types.hpp"
 
@@ -172,10 +173,6 @@ Index refine_correspondence(const SparseMatrix<double>& C1, const SparseMatrix<d
 /// Edge overlap EC(pi) = sum_ij C1_ij C2_{pi(i) pi(j)} of a correspondence (entries -1 skipped).
 double edge_overlap(const SparseMatrix<double>& C1, const SparseMatrix<double>& C2,
                     const std::vector<Index>& correspondence);
-
-/// Fraction (0..1) of nodes i with correspondence[i] == truth[i] (GWL's node correctness,
-/// divided by 100). Throws unless both have the same non-zero size.
-double node_correctness(const std::vector<Index>& correspondence, const std::vector<Index>& truth);
 
 /// "assignment", "greedy"; "double", "float".
 std::string_view to_string(MatchingRounding r) noexcept;
