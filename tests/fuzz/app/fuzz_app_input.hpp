@@ -5,8 +5,10 @@
 // aborts, which libFuzzer (or the corpus replay of the CI build) records as a failure.
 #pragma once
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -45,11 +47,28 @@ inline std::vector<std::string> split_parts(const std::uint8_t* data, std::size_
   return out;
 }
 
-/// A directory of this process's own under the system's temporary directory (mkdtemp fills in
-/// the template's trailing X's), removed at exit.
+/// Removes the scratch directories (below) of processes that no longer run: a target that
+/// crashed (the finding libFuzzer reports) never reached its atexit. Their names carry the pid;
+/// kill(pid, 0) failing with ESRCH says that process is gone.
+inline void remove_stale_scratch_dirs(const std::filesystem::path& tmp) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(tmp, ec)) {
+    const std::string name = entry.path().filename().string();
+    constexpr std::string_view kPrefix = "spd_fuzz_";
+    if (name.compare(0, kPrefix.size(), kPrefix) != 0) continue;
+    const long pid = std::strtol(name.c_str() + kPrefix.size(), nullptr, 10);
+    if (pid > 0 && pid != long(::getpid()) && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH)
+      std::filesystem::remove_all(entry.path(), ec);
+  }
+}
+
+/// A directory of this process's own under the system's temporary directory,
+/// spd_fuzz_<pid>_<6 characters mkdtemp fills in>, removed at exit.
 inline const std::filesystem::path& scratch_dir() {
   static const std::filesystem::path dir = [] {
-    std::string name = (std::filesystem::temp_directory_path() / "spd_fuzz_XXXXXX").string();
+    const std::filesystem::path tmp = std::filesystem::temp_directory_path();
+    remove_stale_scratch_dirs(tmp);
+    std::string name = (tmp / ("spd_fuzz_" + std::to_string(::getpid()) + "_XXXXXX")).string();
     if (!::mkdtemp(name.data())) fail("cannot create a scratch directory");
     return std::filesystem::path(name);
   }();
