@@ -79,5 +79,6 @@ void bind_distance(py::module_& m);
 void bind_unbalanced(py::module_& m);
 void bind_barycenter(py::module_& m);
 void bind_gromov_barycenter(py::module_& m);
+void bind_graph(py::module_& m);
 
 }  // namespace gwot_py

@@ -31,4 +31,5 @@ PYBIND11_MODULE(_gwot, m) {
   gwot_py::bind_unbalanced(m);
   gwot_py::bind_barycenter(m);
   gwot_py::bind_gromov_barycenter(m);
+  gwot_py::bind_graph(m);
 }

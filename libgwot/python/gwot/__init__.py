@@ -9,6 +9,12 @@ Drop-in names for POT and scipy users:
                                         # gromov.gromov_barycenters, entropic_gromov_barycenters
     from gwot import linear_sum_assignment   # scipy.optimize's conventions
 
+Graph matching (gwot::match_graphs) on sparse or dense adjacency matrices, its scores and
+seeded test graphs: match_graphs, gwl_reference_options, node_correctness,
+twin_aware_node_correctness, structural_twin_classes, edge_correctness, edge_overlap,
+refine_correspondence, barabasi_albert_graph, stochastic_block_model, add_noise_edges,
+random_permutation, permute_graph (graphs come back as scipy.sparse CSR).
+
 Arrays: float32 and float64 are used as they are (C-contiguous arrays without a copy);
 other real dtypes are cast to float64. Invalid input raises ValueError (gwot.InvalidArgument,
 a subclass, for errors detected by the C++ library, with its message). Non-convergence is a
@@ -33,6 +39,13 @@ from .gromov import (
 )
 from . import gromov  # ot.gromov-style namespace: gwot.gromov.gromov_wasserstein, gromov_barycenters
 from ._batched import batched_gw, graph_set_discrepancy, dsp_metric
+from ._graph import (
+    match_graphs, GraphMatchingResult, gwl_reference_options, default_matching_options,
+    refine_correspondence, edge_overlap,
+    node_correctness, structural_twin_classes, twin_aware_node_correctness, edge_correctness,
+    symmetrize, count_edges, degrees, node_weights,
+    barabasi_albert_graph, stochastic_block_model, add_noise_edges, random_permutation, permute_graph,
+)
 
 __all__ = [
     "InvalidArgument", "__version__",
@@ -46,4 +59,9 @@ __all__ = [
     "gw_tensor_product", "gw_loss", "gromov_gradients", "gw_distance", "gromov",
     "gromov_barycenters", "entropic_gromov_barycenters",
     "batched_gw", "graph_set_discrepancy", "dsp_metric",
+    "match_graphs", "GraphMatchingResult", "gwl_reference_options", "default_matching_options",
+    "refine_correspondence", "edge_overlap",
+    "node_correctness", "structural_twin_classes", "twin_aware_node_correctness", "edge_correctness",
+    "symmetrize", "count_edges", "degrees", "node_weights",
+    "barabasi_albert_graph", "stochastic_block_model", "add_noise_edges", "random_permutation", "permute_graph",
 ]
