@@ -26,6 +26,7 @@ set(GWOT_SOURCES
   src/graph_generators.cpp
   src/graph_matching.cpp
   src/matching_metrics.cpp
+  src/semirelaxed_gromov.cpp
   src/batched.cpp
   src/graph_set.cpp
 )

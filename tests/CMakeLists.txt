@@ -15,6 +15,7 @@ add_executable(gwot_tests
   test_graph.cpp
   test_graph_io.cpp
   test_matching_metrics.cpp
+  test_semirelaxed_gromov.cpp
   test_batched.cpp
   test_enum_names.cpp
   test_fuzz_regressions.cpp

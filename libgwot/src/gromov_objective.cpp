@@ -8,6 +8,7 @@
 #include "gromov_objective.hpp"
 #include "low_rank_factor.hpp"
 #include "sinkhorn_kernels.hpp"
+#include "symmetry_check.hpp"
 #include "validate.hpp"
 
 namespace gwot::detail {
@@ -173,18 +174,6 @@ template <class S>
 double GWObjective<S>::linear_term(const Matrix<S>& T) const {
   if (!M.size()) return 0.0;
   return (M.template cast<double>().array() * T.template cast<double>().array()).sum();
-}
-
-template <class S>
-static bool dense_symmetric(const MatrixCRef<S>& C) {
-  return (C - C.transpose()).cwiseAbs().maxCoeff() <= S(1e-10);
-}
-template <class S>
-static bool sparse_symmetric(const SparseMatrix<S>& C) {
-  const SparseMatrix<S> d = C - SparseMatrix<S>(C.transpose());
-  for (Index k = 0; k < d.nonZeros(); ++k)
-    if (std::abs(d.valuePtr()[k]) > S(1e-10)) return false;
-  return true;
 }
 
 template <class S>

@@ -11,6 +11,7 @@
 #include "gwot/gromov_barycenter.hpp"
 #include "gwot/graph_set.hpp"
 #include "gwot/graph.hpp"
+#include "gwot/semirelaxed_gromov.hpp"
 #include "gwot/error.hpp"
 #include "gwot/sinkhorn.hpp"
 #include "gwot/status.hpp"

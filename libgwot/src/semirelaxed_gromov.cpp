@@ -1,0 +1,258 @@
+// Semi-relaxed GW by conditional gradient, graph partitioning with it, and the partition
+// scores (gwot/semirelaxed_gromov.hpp).
+#include "gwot/semirelaxed_gromov.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "graph_neighbours.hpp"
+#include "symmetry_check.hpp"
+#include "validate.hpp"
+
+namespace gwot {
+
+bool SemiRelaxedGromovOptions::is_valid(std::string* why) const {
+  auto fail = [why](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (max_iter < 1) return fail("max_iter must be >= 1");
+  if (!(tol_rel >= 0) || !std::isfinite(tol_rel)) return fail("tol_rel must be finite and >= 0");
+  if (!(tol_abs >= 0) || !std::isfinite(tol_abs)) return fail("tol_abs must be finite and >= 0");
+  return true;
+}
+void SemiRelaxedGromovOptions::validate() const { detail::validate_options("SemiRelaxedGromovOptions", *this); }
+
+bool GraphPartitionOptions::is_valid(std::string* why) const {
+  if (!srgw.is_valid(why)) return false;
+  if (restarts < 1) {
+    if (why) *why = "restarts must be >= 1";
+    return false;
+  }
+  return true;
+}
+void GraphPartitionOptions::validate() const { detail::validate_options("GraphPartitionOptions", *this); }
+
+namespace {
+
+constexpr const char* kFn = "semirelaxed_gromov_wasserstein";
+
+double dot(const Matrix<double>& a, const Matrix<double>& b) { return (a.array() * b.array()).sum(); }
+
+// p^T (C1 (.) C1) p.
+double first_term(MatrixCRef<double> C1, const Vector<double>& p) {
+  return p.dot(C1.array().square().matrix() * p);
+}
+double first_term(const SparseMatrix<double>& C1, const Vector<double>& p) {
+  double s = 0;
+  for (Index i = 0; i < C1.outerSize(); ++i)
+    for (SparseMatrix<double>::InnerIterator it(C1, i); it; ++it) s += it.value() * it.value() * p(i) * p(it.col());
+  return s;
+}
+
+bool symmetric_of(MatrixCRef<double> C1) { return detail::dense_symmetric<double>(C1); }
+bool symmetric_of(const SparseMatrix<double>& C1) { return detail::sparse_symmetric(C1); }
+
+Index rows_of(MatrixCRef<double> C1) { return C1.rows(); }
+Index rows_of(const SparseMatrix<double>& C1) { return C1.rows(); }
+Index cols_of(MatrixCRef<double> C1) { return C1.cols(); }
+Index cols_of(const SparseMatrix<double>& C1) { return C1.cols(); }
+
+void check_finite(MatrixCRef<double> C1) { detail::require_finite(kFn, "C1", C1); }
+void check_finite(const SparseMatrix<double>& C1) {
+  for (Index k = 0; k < C1.nonZeros(); ++k)
+    if (!std::isfinite(C1.valuePtr()[k])) detail::throw_invalid_arg(kFn, "C1", "has a non-finite entry");
+}
+
+template <class C1Type>
+SemiRelaxedGromovResult solve(const C1Type& C1, MatrixCRef<double> C2, VectorCRef<double> p_in,
+                              const SemiRelaxedGromovOptions& o, MatrixCRef<double> G0) {
+  o.validate();
+  const Index n = rows_of(C1), m = C2.rows();
+  if (cols_of(C1) != n) detail::throw_invalid_arg(kFn, "C1", "is not square");
+  if (C2.cols() != m || m == 0) detail::throw_invalid_arg(kFn, "C2", "is not square and non-empty");
+  if (n == 0) detail::throw_invalid_arg(kFn, "C1", "is empty");
+  check_finite(C1);
+  detail::require_finite(kFn, "C2", C2);
+  const Vector<double> p = detail::histogram_or_uniform<double>(kFn, "p", p_in, n, "the size of C1");
+  const bool symmetric = o.symmetry == Symmetry::Symmetric ||
+                         (o.symmetry == Symmetry::Auto && symmetric_of(C1) && detail::dense_symmetric<double>(C2));
+
+  Matrix<double> T;
+  if (G0.size() == 0) {
+    T = p * Vector<double>::Constant(m, 1.0 / double(m)).transpose();
+  } else {
+    if (G0.rows() != n || G0.cols() != m)
+      detail::throw_invalid_arg(kFn, "G0", "is " + std::to_string(G0.rows()) + " x " + std::to_string(G0.cols()) +
+                                               ", expected " + std::to_string(n) + " x " + std::to_string(m));
+    detail::require_nonnegative_finite(kFn, "G0", G0);
+    for (Index i = 0; i < n; ++i)
+      if (std::abs(G0.row(i).sum() - p(i)) > 1e-6 * std::max(1.0, p(i)))
+        detail::throw_invalid_arg(kFn, "G0", "row " + std::to_string(i) + " sums to " + std::to_string(G0.row(i).sum()) +
+                                                 ", not p_i = " + std::to_string(p(i)));
+    T = G0;
+  }
+
+  const Matrix<double> C2sq = C2.array().square().matrix();
+  const Matrix<double> C2sym = C2sq + C2sq.transpose();
+  const double constant = first_term(C1, p);
+  Vector<double> q = T.colwise().sum().transpose();
+  // B = C1 T C2^T and, for asymmetric problems, Bt = C1^T T C2; both kept up to date along the
+  // line search instead of recomputed.
+  Matrix<double> B = (C1 * T) * C2.transpose(), Bt;
+  if (!symmetric) Bt = (C1.transpose() * T) * C2;
+  const auto objective = [&] { return constant + q.dot(C2sq * q) - 2.0 * dot(B, T); };
+
+  SemiRelaxedGromovResult r;
+  double value = objective();
+  Matrix<double> G(n, m), X(n, m), BD, BDt;
+  for (r.iterations = 0; r.iterations < o.max_iter;) {
+    G = -2.0 * (symmetric ? Matrix<double>(2.0 * B) : Matrix<double>(B + Bt));
+    G.rowwise() += (C2sym * q).transpose();
+    X.setZero();
+    double at_vertex = 0;
+    for (Index i = 0; i < n; ++i) {
+      Index j;
+      G.row(i).minCoeff(&j);
+      X(i, j) = p(i);
+      at_vertex += p(i) * G(i, j);
+    }
+    r.frank_wolfe_gap = dot(G, T) - at_vertex;
+    ++r.iterations;
+    if (!(r.frank_wolfe_gap > 0)) {  // no descent direction: stationary
+      r.status = Status::Converged;
+      break;
+    }
+    BD = (C1 * X) * C2.transpose() - B;
+    if (!symmetric) BDt = (C1.transpose() * X) * C2 - Bt;
+    const Matrix<double> D = X - T;
+    const Vector<double> qD = D.colwise().sum().transpose();
+    const double f2 = qD.dot(C2sq * qD) - 2.0 * dot(BD, D);
+    const double gamma = f2 > 0 ? std::min(1.0, r.frank_wolfe_gap / (2.0 * f2)) : 1.0;
+    T += gamma * D;
+    q += gamma * qD;
+    B += gamma * BD;
+    if (!symmetric) Bt += gamma * BDt;
+    const double next = objective();
+    if (o.record_history) r.history.push_back(next);
+    const double change = std::abs(next - value);
+    value = next;
+    if (change <= o.tol_abs || change <= o.tol_rel * std::abs(value)) {
+      r.status = Status::Converged;
+      break;
+    }
+  }
+  r.plan = std::move(T);
+  r.q = std::move(q);
+  r.value = value;
+  r.message = std::string(kFn) + ": " + std::string(to_string(r.status)) + " after " + std::to_string(r.iterations) +
+              " iterations, srGW " + std::to_string(r.value) + ", Frank-Wolfe gap " + std::to_string(r.frank_wolfe_gap);
+  return r;
+}
+
+}  // namespace
+
+SemiRelaxedGromovResult semirelaxed_gromov_wasserstein(MatrixCRef<double> C1, MatrixCRef<double> C2,
+                                                       VectorCRef<double> p, const SemiRelaxedGromovOptions& options,
+                                                       MatrixCRef<double> G0) {
+  return solve(C1, C2, p, options, G0);
+}
+
+SemiRelaxedGromovResult semirelaxed_gromov_wasserstein(const SparseMatrix<double>& C1, MatrixCRef<double> C2,
+                                                       VectorCRef<double> p, const SemiRelaxedGromovOptions& options,
+                                                       MatrixCRef<double> G0) {
+  return solve(C1, C2, p, options, G0);
+}
+
+GraphPartition partition_graph(const SparseMatrix<double>& A_in, Index K, const GraphPartitionOptions& options) {
+  constexpr const char* fn = "partition_graph";
+  options.validate();
+  if (A_in.rows() != A_in.cols()) detail::throw_invalid_arg(fn, "A", "is not square");
+  if (A_in.rows() == 0) detail::throw_invalid_arg(fn, "A", "is empty");
+  if (K < 1) detail::throw_invalid_arg(fn, "K", "must be >= 1");
+  SparseMatrix<double> A = A_in;
+  if (options.symmetrize) {
+    const SparseMatrix<double> At = A_in.transpose();
+    A = (A_in + At) * 0.5;
+  }
+  const Index n = A.rows();
+  const Vector<double> p = Vector<double>::Constant(n, 1.0 / double(n));
+  const Matrix<double> I = Matrix<double>::Identity(K, K);
+  GraphPartition out;
+  for (int s = 0; s < options.restarts; ++s) {
+    std::mt19937_64 rng(options.seed + std::uint64_t(s));
+    std::uniform_real_distribution<double> u(0.5, 1.5);
+    Matrix<double> G0(n, K);
+    for (Index i = 0; i < n; ++i) {
+      for (Index j = 0; j < K; ++j) G0(i, j) = u(rng);
+      G0.row(i) *= p(i) / G0.row(i).sum();
+    }
+    SemiRelaxedGromovResult r = semirelaxed_gromov_wasserstein(A, I, p, options.srgw, G0);
+    out.iterations += r.iterations;
+    if (s == 0 || r.value < out.best.value) out.best = std::move(r);
+  }
+  out.value = out.best.value;
+  std::vector<Index> label_of(std::size_t(K), -1);
+  out.labels.resize(std::size_t(n));
+  for (Index i = 0; i < n; ++i) {
+    Index j;
+    out.best.plan.row(i).maxCoeff(&j);
+    Index& l = label_of[std::size_t(j)];
+    if (l < 0) l = out.parts++;
+    out.labels[std::size_t(i)] = l;
+  }
+  return out;
+}
+
+double normalized_mutual_information(const std::vector<Index>& a, const std::vector<Index>& b) {
+  constexpr const char* fn = "normalized_mutual_information";
+  if (a.empty()) detail::throw_invalid_arg(fn, "a", "is empty");
+  detail::require_size(fn, "b", Index(b.size()), Index(a.size()), "the size of a");
+  std::map<Index, double> na, nb;
+  std::map<std::pair<Index, Index>, double> nab;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    na[a[i]] += 1;
+    nb[b[i]] += 1;
+    nab[{a[i], b[i]}] += 1;
+  }
+  const double N = double(a.size());
+  const auto entropy = [N](const std::map<Index, double>& counts) {
+    double h = 0;
+    for (const auto& [label, c] : counts) h -= c / N * std::log(c / N);
+    return h;
+  };
+  const double ha = entropy(na), hb = entropy(nb);
+  if (ha + hb == 0) return 1.0;  // one part each: identical partitions
+  double mi = 0;
+  for (const auto& [ab, c] : nab) mi += c / N * std::log(N * c / (na[ab.first] * nb[ab.second]));
+  return std::max(0.0, 2.0 * mi / (ha + hb));
+}
+
+double modularity(const SparseMatrix<double>& A, const std::vector<Index>& labels) {
+  constexpr const char* fn = "modularity";
+  if (A.rows() != A.cols()) detail::throw_invalid_arg(fn, "A", "is not square");
+  detail::require_size(fn, "labels", Index(labels.size()), A.rows(), "the number of nodes of A");
+  std::map<Index, double> inside, total;
+  double two_m = 0;
+  for (Index i = 0; i < A.outerSize(); ++i)
+    for (SparseMatrix<double>::InnerIterator it(A, i); it; ++it) {
+      if (it.row() == it.col()) continue;
+      // 0.5 (A + A^T): each stored entry contributes half to (i, j) and half to (j, i).
+      const double w = 0.5 * it.value();
+      const Index ci = labels[std::size_t(it.row())], cj = labels[std::size_t(it.col())];
+      two_m += 2 * w;
+      total[ci] += w;
+      total[cj] += w;
+      if (ci == cj) inside[ci] += 2 * w;
+    }
+  if (!(two_m > 0)) detail::throw_invalid_arg(fn, "A", "has no edges");
+  double q = 0;
+  for (const auto& [c, t] : total) q += inside[c] / two_m - (t / two_m) * (t / two_m);
+  return q;
+}
+
+}  // namespace gwot
