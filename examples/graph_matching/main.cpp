@@ -7,12 +7,16 @@
 //                                                  matched to node i of A)
 //   graph_matching --synthetic [--n N]             Barabasi-Albert and community graphs against
 //                                                  permuted copies with +5..25 % noise edges
+//   graph_matching --partition K [--n N] [--degree-in D] [--degree-out D] [--restarts R]
+//                                                  srGW partitioning of an SBM with K planted
+//                                                  blocks: NMI, modularity, time
 //
 // Options (defaults: gwot::GraphMatchingOptions; --gwl starts from GWL's PPI setting):
 //   --beta B  --beta-start B0  --stages K  --outer N  --inner N  --tol T  --node-prior X
 //   --rounding assignment|greedy  --weights uniform|degree  --degree-power P
 //   --degree-offset O  --refine SWEEPS  --float  --threads N  --gwl  --levels 05,10,...
 //   --seed S
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -38,6 +42,7 @@ const Reference kReference[] = {
                "usage: graph_matching --ppi-dir DIR [options]\n"
                "       graph_matching A.mtx B.mtx [--truth FILE] [options]\n"
                "       graph_matching --synthetic [--n N] [options]\n"
+               "       graph_matching --partition K [--n N] [--degree-in D] [--degree-out D] [--restarts R]\n"
                "options: --beta B --beta-start B0 --stages K --outer N --inner N --tol T\n"
                "         --node-prior X --rounding assignment|greedy --weights uniform|degree\n"
                "         --degree-power P --degree-offset O --refine SWEEPS --float --threads N --gwl\n"
@@ -66,7 +71,9 @@ int main(int argc, char** argv) try {
   std::string ppi_dir, truth_path, levels_arg;
   std::vector<std::string> files;
   bool synthetic = false;
-  long n_synth = 1000;
+  long n_synth = 1000, partition_k = 0;
+  double degree_in = 20, degree_out = 2;  // expected neighbours inside / outside a block
+  int restarts = 3;
   unsigned long long seed = 1;
   std::vector<std::string> args(argv + 1, argv + argc);
   // --gwl first, so that later options override it.
@@ -87,6 +94,10 @@ int main(int argc, char** argv) try {
     else if (a == "--truth") truth_path = val();
     else if (a == "--synthetic") synthetic = true;
     else if (a == "--n") n_synth = std::stol(val());
+    else if (a == "--partition") partition_k = std::stol(val());
+    else if (a == "--degree-in") degree_in = std::stod(val());
+    else if (a == "--degree-out") degree_out = std::stod(val());
+    else if (a == "--restarts") restarts = std::stoi(val());
     else if (a == "--seed") seed = std::stoull(val());
     else if (a == "--levels") levels_arg = val();
     else if (a == "--beta") opt.beta = std::stod(val());
@@ -146,6 +157,29 @@ int main(int argc, char** argv) try {
     return gwot::is_success(r.status) || r.status == gwot::Status::MaxIterations ? 0 : 1;
   }
   if (!files.empty()) usage(2);
+
+  if (partition_k > 0) {
+    const long K = partition_k, block = n_synth / K;
+    const auto A = gwot::stochastic_block_model(n_synth, K, degree_in / double(block - 1),
+                                                degree_out / double(n_synth - block), seed);
+    std::vector<gwot::Index> planted(static_cast<std::size_t>(n_synth));
+    // The generator's contiguous blocks: sizes differ by at most one, the larger ones first.
+    for (long b = 0, i = 0; b < K; ++b)
+      for (long k = 0; k < n_synth / K + (b < n_synth % K ? 1 : 0); ++k) planted[std::size_t(i++)] = b;
+    gwot::GraphPartitionOptions po;
+    po.restarts = restarts;
+    po.seed = seed;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto part = gwot::partition_graph(A, K, po);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("SBM: %ld nodes, %ld blocks, %lld edges (expected degree %.1f inside, %.1f outside)\n", n_synth, K,
+                (long long)gwot::count_edges(A), degree_in, degree_out);
+    std::printf("srGW partition: %lld parts, NMI %.4f, modularity %.4f (planted %.4f), %d iterations over %d starts, "
+                "%.2f s\n",
+                (long long)part.parts, gwot::normalized_mutual_information(part.labels, planted),
+                gwot::modularity(A, part.labels), gwot::modularity(A, planted), part.iterations, restarts, secs);
+    return 0;
+  }
 
   if (synthetic) {
     print_options(opt);

@@ -54,6 +54,42 @@ double first_term(const SparseMatrix<double>& C1, const Vector<double>& p) {
   return s;
 }
 
+// M C for the m x m structure C2 (or its transpose). A small m (partitioning: m = K parts)
+// takes the coefficient-based product: Eigen's blocked GEMM would start OpenMP threads for an
+// n x K by K x K product, whose synchronisation cost more than the work (measured: 77 % of a
+// partitioning run spin-waiting).
+template <class Right>
+Matrix<double> times_small(const Matrix<double>& M, const Right& C) {
+  if (C.rows() <= 32) return M.lazyProduct(C);
+  return M * C;
+}
+
+// C1 X and C1^T X for a vertex X (X_k,a_k = p_k, one non-zero per row), from the entries of C1
+// directly: O(nnz(C1)) without a general product (Eigen's sparse product would also start
+// OpenMP threads for this little work).
+void times_vertex(MatrixCRef<double> C1, const std::vector<Index>& a, const Vector<double>& p, Matrix<double>& out,
+                  Matrix<double>* out_t) {
+  out.setZero();
+  if (out_t) out_t->setZero();
+  for (Index i = 0; i < C1.rows(); ++i)
+    for (Index k = 0; k < C1.cols(); ++k) {
+      const double v = C1(i, k);
+      out(i, a[std::size_t(k)]) += v * p(k);
+      if (out_t) (*out_t)(k, a[std::size_t(i)]) += v * p(i);
+    }
+}
+void times_vertex(const SparseMatrix<double>& C1, const std::vector<Index>& a, const Vector<double>& p,
+                  Matrix<double>& out, Matrix<double>* out_t) {
+  out.setZero();
+  if (out_t) out_t->setZero();
+  for (Index i = 0; i < C1.outerSize(); ++i)
+    for (SparseMatrix<double>::InnerIterator it(C1, i); it; ++it) {
+      const Index k = it.col();
+      out(i, a[std::size_t(k)]) += it.value() * p(k);
+      if (out_t) (*out_t)(k, a[std::size_t(i)]) += it.value() * p(i);
+    }
+}
+
 bool symmetric_of(MatrixCRef<double> C1) { return detail::dense_symmetric<double>(C1); }
 bool symmetric_of(const SparseMatrix<double>& C1) { return detail::sparse_symmetric(C1); }
 
@@ -103,13 +139,14 @@ SemiRelaxedGromovResult solve(const C1Type& C1, MatrixCRef<double> C2, VectorCRe
   Vector<double> q = T.colwise().sum().transpose();
   // B = C1 T C2^T and, for asymmetric problems, Bt = C1^T T C2; both kept up to date along the
   // line search instead of recomputed.
-  Matrix<double> B = (C1 * T) * C2.transpose(), Bt;
-  if (!symmetric) Bt = (C1.transpose() * T) * C2;
+  Matrix<double> B = times_small(Matrix<double>(C1 * T), C2.transpose()), Bt;
+  if (!symmetric) Bt = times_small(Matrix<double>(C1.transpose() * T), C2);
   const auto objective = [&] { return constant + q.dot(C2sq * q) - 2.0 * dot(B, T); };
 
   SemiRelaxedGromovResult r;
   double value = objective();
-  Matrix<double> G(n, m), X(n, m), BD, BDt;
+  Matrix<double> G(n, m), X(n, m), BD, BDt, C1X(n, m), C1tX(n, m);
+  std::vector<Index> vertex(static_cast<std::size_t>(n));
   for (r.iterations = 0; r.iterations < o.max_iter;) {
     G = -2.0 * (symmetric ? Matrix<double>(2.0 * B) : Matrix<double>(B + Bt));
     G.rowwise() += (C2sym * q).transpose();
@@ -118,6 +155,7 @@ SemiRelaxedGromovResult solve(const C1Type& C1, MatrixCRef<double> C2, VectorCRe
     for (Index i = 0; i < n; ++i) {
       Index j;
       G.row(i).minCoeff(&j);
+      vertex[std::size_t(i)] = j;
       X(i, j) = p(i);
       at_vertex += p(i) * G(i, j);
     }
@@ -127,8 +165,9 @@ SemiRelaxedGromovResult solve(const C1Type& C1, MatrixCRef<double> C2, VectorCRe
       r.status = Status::Converged;
       break;
     }
-    BD = (C1 * X) * C2.transpose() - B;
-    if (!symmetric) BDt = (C1.transpose() * X) * C2 - Bt;
+    times_vertex(C1, vertex, p, C1X, symmetric ? nullptr : &C1tX);
+    BD = times_small(C1X, C2.transpose()) - B;
+    if (!symmetric) BDt = times_small(C1tX, C2) - Bt;
     const Matrix<double> D = X - T;
     const Vector<double> qD = D.colwise().sum().transpose();
     const double f2 = qD.dot(C2sq * qD) - 2.0 * dot(BD, D);
