@@ -43,7 +43,8 @@ pybind11_add_module(gwot_python MODULE NO_EXTRAS
   bind_unbalanced.cpp
   bind_barycenter.cpp
   bind_gromov_barycenter.cpp
-  bind_graph.cpp)
+  bind_graph.cpp
+  bind_semirelaxed.cpp)
 target_link_libraries(gwot_python PRIVATE gwot::gwot_static gwot_build_flags)
 gwot_unity_build(gwot_python 3)
 set_target_properties(gwot_python PROPERTIES
@@ -54,7 +55,7 @@ set_target_properties(gwot_python PROPERTIES
   GWOT_PYTHONPATH "${GWOT_PY_BUILD_DIR}")
 
 # The pure-Python part of the package, copied next to the extension at build time.
-set(GWOT_PY_SOURCES __init__.py _common.py _sinkhorn.py _emd.py _emd_1d.py _utils.py _unbalanced.py _barycenter.py _assignment.py _gromov.py _gromov_barycenter.py gromov.py _batched.py _graph.py)
+set(GWOT_PY_SOURCES __init__.py _common.py _sinkhorn.py _emd.py _emd_1d.py _utils.py _unbalanced.py _barycenter.py _assignment.py _gromov.py _gromov_barycenter.py gromov.py _batched.py _graph.py _semirelaxed.py)
 set(GWOT_PY_OUTPUTS "")
 foreach(f IN LISTS GWOT_PY_SOURCES)
   add_custom_command(OUTPUT "${GWOT_PY_PKG_DIR}/${f}"

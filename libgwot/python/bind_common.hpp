@@ -14,11 +14,13 @@
 #pragma once
 
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "gwot/status.hpp"
 #include "gwot/types.hpp"
@@ -51,6 +53,20 @@ py::object to_numpy(E&& e) {
   return py::cast(std::forward<E>(e), py::return_value_policy::move);
 }
 
+/// A correspondence / permutation / label vector: a 1-D int64 array (checked by the Python
+/// layer), copied into the std::vector the library takes (to_index_vector), and back
+/// (to_index_array).
+using IndexArray = py::array_t<gwot::Index, py::array::c_style | py::array::forcecast>;
+
+inline std::vector<gwot::Index> to_index_vector(const IndexArray& a) {
+  if (a.ndim() != 1) throw py::value_error("index arrays must be 1-D");
+  return std::vector<gwot::Index>(a.data(), a.data() + a.size());
+}
+
+inline py::object to_index_array(const std::vector<gwot::Index>& v) {
+  return to_numpy(gwot::Indices(Eigen::Map<const gwot::Indices>(v.data(), gwot::Index(v.size()))));
+}
+
 /// solve() run with the GIL released, so other Python threads go on while a solver runs; its
 /// result is a C++ object, converted by the caller once the GIL is held again.
 template <class F>
@@ -80,5 +96,6 @@ void bind_unbalanced(py::module_& m);
 void bind_barycenter(py::module_& m);
 void bind_gromov_barycenter(py::module_& m);
 void bind_graph(py::module_& m);
+void bind_semirelaxed(py::module_& m);
 
 }  // namespace gwot_py

@@ -4,8 +4,6 @@
 // copied by the caster); correspondences are int64 NumPy arrays (-1: unmatched).
 #include "bind_common.hpp"
 
-#include <pybind11/numpy.h>
-
 #include <cstdint>
 #include <vector>
 
@@ -18,22 +16,9 @@ namespace gwot_py {
 namespace {
 
 using Graph = gwot::SparseMatrix<double>;
-using IndexArray = py::array_t<gwot::Index, py::array::c_style | py::array::forcecast>;
-
-// A correspondence / permutation / class vector: a 1-D int64 array (checked by the Python layer)
-// copied into the std::vector the library takes.
-std::vector<gwot::Index> to_vector(const IndexArray& a) {
-  if (a.ndim() != 1) throw py::value_error("index arrays must be 1-D");
-  return std::vector<gwot::Index>(a.data(), a.data() + a.size());
-}
-
-py::object to_array(const std::vector<gwot::Index>& v) {
-  return to_numpy(gwot::Indices(Eigen::Map<const gwot::Indices>(v.data(), gwot::Index(v.size()))));
-}
-
 py::dict matching_to_dict(gwot::GraphMatchingResult&& r) {
   py::dict d = result_dict(r);
-  d["correspondence"] = to_array(r.correspondence);
+  d["correspondence"] = to_index_array(r.correspondence);
   d["iterations"] = r.iterations;
   d["inner_iterations"] = r.inner_iterations;
   d["gw_value"] = r.gw_value;
@@ -95,16 +80,16 @@ void bind_matching(py::module_& m) {
   m.def(
       "refine_correspondence",
       [](const Graph& C1, const Graph& C2, const IndexArray& correspondence, int max_sweeps) {
-        std::vector<gwot::Index> pi = to_vector(correspondence);
+        std::vector<gwot::Index> pi = to_index_vector(correspondence);
         const gwot::Index swaps =
             without_gil([&] { return gwot::refine_correspondence(C1, C2, pi, max_sweeps); });
-        return py::make_tuple(to_array(pi), swaps);
+        return py::make_tuple(to_index_array(pi), swaps);
       },
       py::arg("C1"), py::arg("C2"), py::arg("correspondence"), py::arg("max_sweeps"));
   m.def(
       "edge_overlap",
       [](const Graph& C1, const Graph& C2, const IndexArray& correspondence) {
-        return gwot::edge_overlap(C1, C2, to_vector(correspondence));
+        return gwot::edge_overlap(C1, C2, to_index_vector(correspondence));
       },
       py::arg("C1"), py::arg("C2"), py::arg("correspondence"));
 }
@@ -113,23 +98,23 @@ void bind_metrics(py::module_& m) {
   m.def(
       "node_correctness",
       [](const IndexArray& correspondence, const IndexArray& truth) {
-        return gwot::node_correctness(to_vector(correspondence), to_vector(truth));
+        return gwot::node_correctness(to_index_vector(correspondence), to_index_vector(truth));
       },
       py::arg("correspondence"), py::arg("truth"));
   m.def(
-      "structural_twin_classes", [](const Graph& A) { return to_array(gwot::structural_twin_classes(A)); },
+      "structural_twin_classes", [](const Graph& A) { return to_index_array(gwot::structural_twin_classes(A)); },
       py::arg("A"));
   m.def(
       "twin_aware_node_correctness",
       [](const IndexArray& correspondence, const IndexArray& truth, const IndexArray& twin_class) {
-        return gwot::twin_aware_node_correctness(to_vector(correspondence), to_vector(truth),
-                                                 to_vector(twin_class));
+        return gwot::twin_aware_node_correctness(to_index_vector(correspondence), to_index_vector(truth),
+                                                 to_index_vector(twin_class));
       },
       py::arg("correspondence"), py::arg("truth"), py::arg("twin_class"));
   m.def(
       "edge_correctness",
       [](const Graph& C1, const Graph& C2, const IndexArray& correspondence) {
-        return gwot::edge_correctness(C1, C2, to_vector(correspondence));
+        return gwot::edge_correctness(C1, C2, to_index_vector(correspondence));
       },
       py::arg("C1"), py::arg("C2"), py::arg("correspondence"));
 }
@@ -151,10 +136,10 @@ void bind_structure(py::module_& m) {
   m.def("add_noise_edges", &gwot::add_noise_edges, py::arg("A"), py::arg("fraction"), py::arg("seed"),
         py::arg("weight"));
   m.def(
-      "random_permutation", [](gwot::Index n, std::uint64_t seed) { return to_array(gwot::random_permutation(n, seed)); },
+      "random_permutation", [](gwot::Index n, std::uint64_t seed) { return to_index_array(gwot::random_permutation(n, seed)); },
       py::arg("n"), py::arg("seed"));
   m.def(
-      "permute_graph", [](const Graph& A, const IndexArray& perm) { return gwot::permute_graph(A, to_vector(perm)); },
+      "permute_graph", [](const Graph& A, const IndexArray& perm) { return gwot::permute_graph(A, to_index_vector(perm)); },
       py::arg("A"), py::arg("perm"));
 }
 

@@ -32,4 +32,5 @@ PYBIND11_MODULE(_gwot, m) {
   gwot_py::bind_barycenter(m);
   gwot_py::bind_gromov_barycenter(m);
   gwot_py::bind_graph(m);
+  gwot_py::bind_semirelaxed(m);
 }

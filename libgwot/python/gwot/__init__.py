@@ -6,14 +6,16 @@ Drop-in names for POT and scipy users:
                                         # ot.emd_1d, ot.emd2_1d, ot.wasserstein_1d,
                                         # ot.sinkhorn_unbalanced, ot.sinkhorn_unbalanced2, ot.barycenter
     from gwot import gromov             # gromov.gromov_wasserstein, entropic_..., fused_...,
-                                        # gromov.gromov_barycenters, entropic_gromov_barycenters
+                                        # gromov.gromov_barycenters, entropic_gromov_barycenters,
+                                        # gromov.semirelaxed_gromov_wasserstein(2)
     from gwot import linear_sum_assignment   # scipy.optimize's conventions
 
 Graph matching (gwot::match_graphs) on sparse or dense adjacency matrices, its scores and
 seeded test graphs: match_graphs, gwl_reference_options, node_correctness,
 twin_aware_node_correctness, structural_twin_classes, edge_correctness, edge_overlap,
 refine_correspondence, barabasi_albert_graph, stochastic_block_model, add_noise_edges,
-random_permutation, permute_graph (graphs come back as scipy.sparse CSR).
+random_permutation, permute_graph (graphs come back as scipy.sparse CSR); graph partitioning
+by semi-relaxed GW: partition_graph, normalized_mutual_information, modularity.
 
 Arrays: float32 and float64 are used as they are (C-contiguous arrays without a copy);
 other real dtypes are cast to float64. Invalid input raises ValueError (gwot.InvalidArgument,
@@ -36,6 +38,7 @@ from .gromov import (
     entropic_fused_gromov_wasserstein, entropic_fused_gromov_wasserstein2,
     gw_tensor_product, gw_loss, gromov_gradients, gw_distance,
     gromov_barycenters, entropic_gromov_barycenters,
+    semirelaxed_gromov_wasserstein, semirelaxed_gromov_wasserstein2,
 )
 from . import gromov  # ot.gromov-style namespace: gwot.gromov.gromov_wasserstein, gromov_barycenters
 from ._batched import batched_gw, graph_set_discrepancy, dsp_metric
@@ -46,6 +49,7 @@ from ._graph import (
     symmetrize, count_edges, degrees, node_weights,
     barabasi_albert_graph, stochastic_block_model, add_noise_edges, random_permutation, permute_graph,
 )
+from ._semirelaxed import partition_graph, GraphPartition, normalized_mutual_information, modularity
 
 __all__ = [
     "InvalidArgument", "__version__",
@@ -58,10 +62,12 @@ __all__ = [
     "entropic_fused_gromov_wasserstein", "entropic_fused_gromov_wasserstein2",
     "gw_tensor_product", "gw_loss", "gromov_gradients", "gw_distance", "gromov",
     "gromov_barycenters", "entropic_gromov_barycenters",
+    "semirelaxed_gromov_wasserstein", "semirelaxed_gromov_wasserstein2",
     "batched_gw", "graph_set_discrepancy", "dsp_metric",
     "match_graphs", "GraphMatchingResult", "gwl_reference_options", "default_matching_options",
     "refine_correspondence", "edge_overlap",
     "node_correctness", "structural_twin_classes", "twin_aware_node_correctness", "edge_correctness",
     "symmetrize", "count_edges", "degrees", "node_weights",
     "barabasi_albert_graph", "stochastic_block_model", "add_noise_edges", "random_permutation", "permute_graph",
+    "partition_graph", "GraphPartition", "normalized_mutual_information", "modularity",
 ]
