@@ -1,8 +1,10 @@
 // Tests of gwot/matching_metrics.hpp: node correctness, structural-twin classes (against a
 // brute-force comparison of neighbourhoods, and as automorphisms), twin-aware node correctness
-// and edge correctness (against a count over all node pairs).
+// and edge correctness (against a count over all node pairs); and hop_distances
+// (graph_structure.hpp), the structure matrix beyond the adjacency, against Floyd-Warshall.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <set>
 #include <vector>
 
@@ -14,6 +16,7 @@
 using gwot::Index;
 using namespace gwot::testing;  // test_util.hpp, graph_test_util.hpp
 using Sp = gwot::SparseMatrix<double>;
+using gwot::Matrix;
 
 namespace {
 
@@ -132,4 +135,34 @@ TEST_CASE("edge_correctness against a count over all pairs") {
   beyond[3] = 50;
   CHECK(contains(message_of([&] { (void)gwot::edge_correctness(A, C2, beyond); }), "beyond C2's 50 nodes"));
   CHECK(contains(message_of([] { (void)gwot::edge_correctness(Sp(3, 3), Sp(3, 3), {0, 1, 2}); }), "no edges"));
+}
+
+TEST_CASE("hop_distances against Floyd-Warshall, cut at max_hops") {
+  for (const std::uint64_t seed : {1u, 2u}) {
+    CAPTURE(seed);
+    Sp A = gwot::barabasi_albert_graph(40, 1, seed);  // a tree: long paths
+    A.coeffRef(0, 0) = 1.0;                          // a self-loop is not a hop
+    const auto D = dense(gwot::symmetrize(A));
+    const Index n = A.rows();
+    const double inf = 1e9;
+    Matrix<double> F = Matrix<double>::Constant(n, n, inf);
+    for (Index i = 0; i < n; ++i)
+      for (Index j = 0; j < n; ++j)
+        if (i == j) F(i, j) = 0;
+        else if (D(i, j) != 0.0) F(i, j) = 1;
+    for (Index k = 0; k < n; ++k)
+      for (Index i = 0; i < n; ++i)
+        for (Index j = 0; j < n; ++j) F(i, j) = std::min(F(i, j), F(i, k) + F(k, j));
+    for (const int max_hops : {1, 2, 3, 40}) {
+      CAPTURE(max_hops);
+      const auto H = dense(gwot::hop_distances(A, max_hops));
+      for (Index i = 0; i < n; ++i)
+        for (Index j = 0; j < n; ++j) {
+          const double want = (i != j && F(i, j) <= max_hops) ? F(i, j) : 0.0;
+          REQUIRE(H(i, j) == want);
+        }
+    }
+  }
+  CHECK(contains(message_of([] { (void)gwot::hop_distances(Sp(3, 3), 0); }), "max_hops"));
+  CHECK(contains(message_of([] { (void)gwot::hop_distances(Sp(2, 3), 2); }), "not square"));
 }

@@ -15,7 +15,7 @@
 //   --beta B  --beta-start B0  --stages K  --outer N  --inner N  --tol T  --node-prior X
 //   --rounding assignment|greedy  --weights uniform|degree  --degree-power P
 //   --degree-offset O  --refine SWEEPS  --float  --threads N  --gwl  --levels 05,10,...
-//   --seed S
+//   --seed S  --hops K (match hop-distance matrices cut at K hops instead of the adjacencies)
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -46,7 +46,7 @@ const Reference kReference[] = {
                "options: --beta B --beta-start B0 --stages K --outer N --inner N --tol T\n"
                "         --node-prior X --rounding assignment|greedy --weights uniform|degree\n"
                "         --degree-power P --degree-offset O --refine SWEEPS --float --threads N --gwl\n"
-               "         --levels 05,10,... --seed S\n");
+               "         --levels 05,10,... --seed S --hops K\n");
   std::exit(rc);
 }
 
@@ -74,6 +74,7 @@ int main(int argc, char** argv) try {
   long n_synth = 1000, partition_k = 0;
   double degree_in = 20, degree_out = 2;  // expected neighbours inside / outside a block
   int restarts = 3;
+  int hops = 0;  // > 0: match hop_distances(A, hops) instead of the adjacencies
   unsigned long long seed = 1;
   std::vector<std::string> args(argv + 1, argv + argc);
   // --gwl first, so that later options override it.
@@ -98,6 +99,7 @@ int main(int argc, char** argv) try {
     else if (a == "--degree-in") degree_in = std::stod(val());
     else if (a == "--degree-out") degree_out = std::stod(val());
     else if (a == "--restarts") restarts = std::stoi(val());
+    else if (a == "--hops") hops = std::stoi(val());
     else if (a == "--seed") seed = std::stoull(val());
     else if (a == "--levels") levels_arg = val();
     else if (a == "--beta") opt.beta = std::stod(val());
@@ -228,7 +230,8 @@ int main(int argc, char** argv) try {
     const std::string base = (fs::path(ppi_dir) / (std::string("yeast_noise") + ref.level)).string();
     const auto noisy = gwot::read_matrix_market(base + ".mtx");
     const auto truth = gwot::read_index_file(base + ".truth");
-    const auto r = gwot::match_graphs(clean, noisy, opt);
+    const auto r = hops > 0 ? gwot::match_graphs(gwot::hop_distances(clean, hops), gwot::hop_distances(noisy, hops), opt)
+                            : gwot::match_graphs(clean, noisy, opt);
     const double nc = 100.0 * gwot::node_correctness(r.correspondence, truth);
     const double twin_nc = 100.0 * gwot::twin_aware_node_correctness(r.correspondence, truth, twins);
     const double ec = 100.0 * gwot::edge_correctness(clean, noisy, r.correspondence);

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "gwot/graph_structure.hpp"
+
+#include <Eigen/SparseCore>
 #include "graph_neighbours.hpp"
 #include "validate.hpp"
 
@@ -66,6 +68,38 @@ Vector<double> node_weights(const SparseMatrix<Scalar>& A, NodeWeighting weighti
 
 template SparseMatrix<double> symmetrize<double>(const SparseMatrix<double>&);
 template SparseMatrix<float> symmetrize<float>(const SparseMatrix<float>&);
+SparseMatrix<double> hop_distances(const SparseMatrix<double>& A, int max_hops) {
+  constexpr const char* fn = "hop_distances";
+  if (max_hops < 1) detail::throw_invalid_arg(fn, "max_hops", "must be >= 1");
+  const auto nb = detail::neighbours(A, fn);
+  const Index n = A.rows();
+  std::vector<Eigen::Triplet<double, Index>> entries;
+  std::vector<int> depth(std::size_t(n), -1);
+  std::vector<Index> frontier, next, seen;
+  for (Index s = 0; s < n; ++s) {
+    depth[std::size_t(s)] = 0;
+    seen.assign(1, s);
+    frontier.assign(1, s);
+    for (int d = 1; d <= max_hops && !frontier.empty(); ++d) {
+      next.clear();
+      for (const Index u : frontier)
+        for (const Index v : nb[std::size_t(u)])
+          if (depth[std::size_t(v)] < 0) {
+            depth[std::size_t(v)] = d;
+            next.push_back(v);
+            seen.push_back(v);
+            entries.emplace_back(s, v, double(d));
+          }
+      frontier.swap(next);
+    }
+    for (const Index v : seen) depth[std::size_t(v)] = -1;  // reset only what this search touched
+  }
+  SparseMatrix<double> H(n, n);
+  H.setFromTriplets(entries.begin(), entries.end());
+  H.makeCompressed();
+  return H;
+}
+
 template Index count_edges<double>(const SparseMatrix<double>&);
 template Index count_edges<float>(const SparseMatrix<float>&);
 template Vector<double> degrees<double>(const SparseMatrix<double>&);

@@ -30,6 +30,14 @@ Index count_edges(const SparseMatrix<Scalar>& A);
 template <class Scalar>
 Vector<double> degrees(const SparseMatrix<Scalar>& A);
 
+/// Shortest-path hop counts of the undirected pattern (j != i with A_ij != 0 or A_ji != 0): entry
+/// (i, j) = d(i, j) for 1 <= d(i, j) <= max_hops, by a breadth-first search from every node cut
+/// at max_hops; farther pairs and the diagonal are not stored. A structure matrix for GW beyond
+/// the adjacency (max_hops = 1 gives the 0/1 adjacency of the pattern). Symmetric; O(sum over
+/// nodes of the edges within max_hops) time and memory. Throws gwot::invalid_argument for a
+/// non-square A or max_hops < 1.
+SparseMatrix<double> hop_distances(const SparseMatrix<double>& A, int max_hops);
+
 /// Node weights of a graph: uniform or degree-based.
 enum class NodeWeighting {
   Uniform,  ///< p_i = 1 / n.
