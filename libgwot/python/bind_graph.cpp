@@ -122,6 +122,8 @@ void bind_metrics(py::module_& m) {
 void bind_structure(py::module_& m) {
   m.def("symmetrize", [](const Graph& A) { return gwot::symmetrize(A); }, py::arg("A"));
   m.def("count_edges", [](const Graph& A) { return gwot::count_edges(A); }, py::arg("A"));
+  m.def("hop_distances", [](const Graph& A, int max_hops) { return gwot::hop_distances(A, max_hops); }, py::arg("A"),
+        py::arg("max_hops"));
   m.def("degrees", [](const Graph& A) { return to_numpy(gwot::degrees(A)); }, py::arg("A"));
   m.def(
       "node_weights",

@@ -252,3 +252,15 @@ def test_errors():
         gwot.node_correctness(np.arange(4), np.arange(5))
     with pytest.raises(gwot.InvalidArgument):
         gwot.permute_graph(A, [0, 0, 1, 2, 3])
+
+
+def test_hop_distances_against_scipy_shortest_paths():
+    from scipy.sparse.csgraph import shortest_path
+    A = gwot.barabasi_albert_graph(60, 1, seed=4)
+    full = shortest_path(A, unweighted=True, directed=False)
+    for k in (1, 2, 4):
+        H = gwot.hop_distances(A, k).toarray()
+        want = np.where((full <= k) & (full > 0), full, 0.0)
+        np.testing.assert_array_equal(H, want)
+    with pytest.raises(ValueError, match="max_hops"):
+        gwot.hop_distances(A, 0)

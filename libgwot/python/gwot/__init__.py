@@ -46,7 +46,7 @@ from ._graph import (
     match_graphs, GraphMatchingResult, gwl_reference_options, default_matching_options,
     refine_correspondence, edge_overlap,
     node_correctness, structural_twin_classes, twin_aware_node_correctness, edge_correctness,
-    symmetrize, count_edges, degrees, node_weights,
+    symmetrize, count_edges, hop_distances, degrees, node_weights,
     barabasi_albert_graph, stochastic_block_model, add_noise_edges, random_permutation, permute_graph,
 )
 from ._semirelaxed import partition_graph, GraphPartition, normalized_mutual_information, modularity
@@ -67,7 +67,7 @@ __all__ = [
     "match_graphs", "GraphMatchingResult", "gwl_reference_options", "default_matching_options",
     "refine_correspondence", "edge_overlap",
     "node_correctness", "structural_twin_classes", "twin_aware_node_correctness", "edge_correctness",
-    "symmetrize", "count_edges", "degrees", "node_weights",
+    "symmetrize", "count_edges", "hop_distances", "degrees", "node_weights",
     "barabasi_albert_graph", "stochastic_block_model", "add_noise_edges", "random_permutation", "permute_graph",
     "partition_graph", "GraphPartition", "normalized_mutual_information", "modularity",
 ]

@@ -173,6 +173,12 @@ def count_edges(A):
     return _gwot.count_edges(_graph(A, "A"))
 
 
+def hop_distances(A, max_hops):
+    """Shortest-path hop counts 1..max_hops of the undirected pattern as CSR (farther pairs and
+    the diagonal not stored): a structure matrix for GW beyond the adjacency."""
+    return _gwot.hop_distances(_graph(A, "A"), int(max_hops))
+
+
 def degrees(A):
     """Number of neighbours j != i of each node (A_ij != 0 or A_ji != 0), as float64."""
     return _gwot.degrees(_graph(A, "A"))
