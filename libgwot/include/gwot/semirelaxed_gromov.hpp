@@ -59,6 +59,7 @@ struct SemiRelaxedGromovResult {
   std::vector<double> history;            ///< srGW after each iteration (record_history)
   std::string message;                    ///< human-readable summary
 
+  /// True for Status::Converged.
   bool converged() const noexcept { return status == Status::Converged; }
 };
 
@@ -69,7 +70,8 @@ SemiRelaxedGromovResult semirelaxed_gromov_wasserstein(MatrixCRef<double> C1, Ma
                                                        VectorCRef<double> p = Vector<double>(),
                                                        const SemiRelaxedGromovOptions& options = {},
                                                        MatrixCRef<double> G0 = Matrix<double>());
-/// \overload  A sparse C1 (e.g. a graph's adjacency; its zeros are structure values 0).
+/// \overload
+/// A sparse C1 (e.g. a graph's adjacency; its zeros are structure values 0).
 SemiRelaxedGromovResult semirelaxed_gromov_wasserstein(const SparseMatrix<double>& C1, MatrixCRef<double> C2,
                                                        VectorCRef<double> p = Vector<double>(),
                                                        const SemiRelaxedGromovOptions& options = {},
