@@ -24,6 +24,7 @@ set(GWOT_SOURCES
   src/graph_io.cpp
   src/graph_structure.cpp
   src/graph_generators.cpp
+  src/anchor_matching.cpp
   src/graph_matching.cpp
   src/matching_metrics.cpp
   src/semirelaxed_gromov.cpp

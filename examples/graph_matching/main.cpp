@@ -16,6 +16,10 @@
 //   --rounding assignment|greedy  --weights uniform|degree  --degree-power P
 //   --degree-offset O  --refine SWEEPS  --float  --threads N  --gwl  --levels 05,10,...
 //   --seed S  --hops K (match hop-distance matrices cut at K hops instead of the adjacencies)
+//   --scheme auto|dense|anchors  --dense-max N  --anchors K (the large-graph scheme,
+//   gwot/anchor_matching.hpp)  --graph ba|sbm|both (which synthetic graphs)
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -46,7 +50,8 @@ const Reference kReference[] = {
                "options: --beta B --beta-start B0 --stages K --outer N --inner N --tol T\n"
                "         --node-prior X --rounding assignment|greedy --weights uniform|degree\n"
                "         --degree-power P --degree-offset O --refine SWEEPS --float --threads N --gwl\n"
-               "         --levels 05,10,... --seed S --hops K\n");
+               "         --levels 05,10,... --seed S --hops K\n"
+               "         --scheme auto|dense|anchors --dense-max N --anchors K --graph ba|sbm|both\n");
   std::exit(rc);
 }
 
@@ -64,6 +69,13 @@ void print_options(const gwot::GraphMatchingOptions& o) {
               o.precision == gwot::MatchingPrecision::Float ? "float" : "double");
 }
 
+/// Peak resident memory of this process so far, in MB.
+double peak_rss_mb() {
+  struct rusage u {};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -75,6 +87,7 @@ int main(int argc, char** argv) try {
   double degree_in = 20, degree_out = 2;  // expected neighbours inside / outside a block
   int restarts = 3;
   int hops = 0;  // > 0: match hop_distances(A, hops) instead of the adjacencies
+  std::string graph_kinds = "both";
   unsigned long long seed = 1;
   std::vector<std::string> args(argv + 1, argv + argc);
   // --gwl first, so that later options override it.
@@ -100,6 +113,16 @@ int main(int argc, char** argv) try {
     else if (a == "--degree-out") degree_out = std::stod(val());
     else if (a == "--restarts") restarts = std::stoi(val());
     else if (a == "--hops") hops = std::stoi(val());
+    else if (a == "--graph") graph_kinds = val();
+    else if (a == "--anchors") opt.anchor_options.anchors = std::stol(val());
+    else if (a == "--dense-max") opt.dense_max_nodes = std::stol(val());
+    else if (a == "--scheme") {
+      const std::string& v = val();
+      if (v == "auto") opt.scheme = gwot::GraphMatchingScheme::Auto;
+      else if (v == "dense") opt.scheme = gwot::GraphMatchingScheme::Dense;
+      else if (v == "anchors") opt.scheme = gwot::GraphMatchingScheme::Anchors;
+      else { std::fprintf(stderr, "graph_matching: unknown scheme '%s'\n", v.c_str()); usage(2); }
+    }
     else if (a == "--seed") seed = std::stoull(val());
     else if (a == "--levels") levels_arg = val();
     else if (a == "--beta") opt.beta = std::stod(val());
@@ -184,22 +207,32 @@ int main(int argc, char** argv) try {
   }
 
   if (synthetic) {
+    if (graph_kinds != "ba" && graph_kinds != "sbm" && graph_kinds != "both") {
+      std::fprintf(stderr, "graph_matching: unknown --graph '%s' (ba, sbm or both)\n", graph_kinds.c_str());
+      return 2;
+    }
     print_options(opt);
-    std::printf("%-10s %6s %6s %10s %14s %8s %8s %10s\n", "graph", "nodes", "noise", "NC (%)", "twin NC (%)",
-                "EC (%)", "time (s)", "GW");
+    std::printf("%-10s %6s %6s %10s %14s %8s %8s %10s %8s %9s\n", "graph", "nodes", "noise", "NC (%)", "twin NC (%)",
+                "EC (%)", "time (s)", "GW", "scheme", "peak MB");
     for (int kind = 0; kind < 2; ++kind) {
+      if ((kind == 0 && graph_kinds == "sbm") || (kind == 1 && graph_kinds == "ba")) continue;
       const auto G = kind == 0 ? gwot::barabasi_albert_graph(n_synth, 4, seed)
                                : gwot::stochastic_block_model(n_synth, 8, 40.0 / double(n_synth),
                                                               2.0 / double(n_synth), seed);
       for (int level = 5; level <= 25; level += 5) {
+        char two[3];
+        std::snprintf(two, sizeof two, "%02d", level);
+        if (!levels_arg.empty() && levels_arg.find(two) == std::string::npos) continue;
         const auto noisy = gwot::add_noise_edges(G, level / 100.0, seed + 100 + level);
         const auto perm = gwot::random_permutation(n_synth, seed + 200 + level);
         const auto H = gwot::permute_graph(noisy, perm);
         const auto r = gwot::match_graphs(G, H, opt);
-        std::printf("%-10s %6ld %5d%% %10.2f %14.2f %8.2f %8.2f %10.4g\n", kind == 0 ? "BA(m=4)" : "SBM(k=8)",
+        std::printf("%-10s %6ld %5d%% %10.2f %14.2f %8.2f %8.2f %10.4g %8s %9.0f\n", kind == 0 ? "BA(m=4)" : "SBM(k=8)",
                     n_synth, level, 100.0 * gwot::node_correctness(r.correspondence, perm),
                     100.0 * gwot::twin_aware_node_correctness(r.correspondence, perm, gwot::structural_twin_classes(G)),
-                    100.0 * gwot::edge_correctness(G, H, r.correspondence), r.seconds, r.gw_value);
+                    100.0 * gwot::edge_correctness(G, H, r.correspondence), r.seconds, r.gw_value,
+                    std::string(gwot::to_string(r.scheme)).c_str(), peak_rss_mb());
+        if (r.scheme == gwot::GraphMatchingScheme::Anchors) std::printf("  %s\n", r.message.c_str());
         std::fflush(stdout);
       }
     }

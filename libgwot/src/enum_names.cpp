@@ -83,6 +83,15 @@ std::string_view to_string(MatchingRounding r) noexcept {
   return "unknown";
 }
 
+std::string_view to_string(GraphMatchingScheme s) noexcept {
+  switch (s) {
+    case GraphMatchingScheme::Auto: return "auto";
+    case GraphMatchingScheme::Dense: return "dense";
+    case GraphMatchingScheme::Anchors: return "anchors";
+  }
+  return "unknown";
+}
+
 std::string_view to_string(MatchingPrecision p) noexcept {
   switch (p) {
     case MatchingPrecision::Double: return "double";

@@ -49,6 +49,9 @@ bool GraphMatchingOptions::is_valid(std::string* why) const {
   if (refinement_sweeps < 0)
     return bad("refinement_sweeps must be >= 0, got " + std::to_string(refinement_sweeps));
   if (num_threads < 0) return bad("num_threads must be >= 0, got " + std::to_string(num_threads));
+  if (dense_max_nodes < 0) return bad("dense_max_nodes must be >= 0, got " + std::to_string(dense_max_nodes));
+  std::string inner;
+  if (!anchor_options.is_valid(&inner)) return bad("anchor_options: " + inner);
   return true;
 }
 
@@ -332,6 +335,35 @@ GraphMatchingResult match_graphs(const SparseMatrix<double>& G1, const SparseMat
                                                   detail::describe_index(it.row(), it.col()));
   }
   const Index n1 = G1.rows(), n2 = G2.rows();
+  const GraphMatchingScheme scheme =
+      options.scheme != GraphMatchingScheme::Auto ? options.scheme
+      : std::max(n1, n2) <= options.dense_max_nodes ? GraphMatchingScheme::Dense
+                                                     : GraphMatchingScheme::Anchors;
+  if (scheme == GraphMatchingScheme::Anchors) {
+    // The dense scheme's own inputs would be silently ignored: refuse them.
+    if (options.keep_plan)
+      detail::throw_invalid_arg(fn, "options.keep_plan",
+                                "needs the Dense scheme (the Anchors scheme forms no plan; " +
+                                    std::to_string(std::max(n1, n2)) + " nodes is above dense_max_nodes " +
+                                    std::to_string(options.dense_max_nodes) + " or the scheme was set)");
+    if (options.prior_cost.size() > 0)
+      detail::throw_invalid_arg(fn, "options.prior_cost", "is used by the Dense scheme only");
+    AnchorMatchingOptions ao = options.anchor_options;
+    ao.symmetrize = options.symmetrize;
+    ao.num_threads = options.num_threads;
+    GraphMatchingResult res;
+    res.scheme = scheme;
+    res.anchor_result = match_large_graphs(G1, G2, ao);
+    res.status = res.anchor_result.status;
+    res.correspondence = res.anchor_result.correspondence;
+    res.gw_value = res.objective = std::numeric_limits<double>::quiet_NaN();
+    res.refinement_swaps = res.anchor_result.refinement_swaps;
+    res.seconds = since(t0);
+    res.seconds_gw = res.anchor_result.seconds_anchors;
+    res.seconds_rounding = res.anchor_result.seconds - res.anchor_result.seconds_anchors;
+    res.message = res.anchor_result.message;
+    return res;
+  }
   if (options.prior_cost.size() > 0 &&
       (options.prior_cost.rows() != n1 || options.prior_cost.cols() != n2))
     detail::throw_invalid_arg(fn, "options.prior_cost",

@@ -16,7 +16,8 @@
 # mixer and Adam state loaded). One thread per run, PARALLEL runs at a time; every run resumes
 # from its last checkpoint when the script is started again, so it can be spread over sessions.
 #   scripts/experiments/spd_football_paper.sh [BUILD_DIR] [OUT_DIR] [PARALLEL] [STAGES] [PRETRAIN_T] [FINETUNE_T] [RESULTS_DIR]
-# STAGES: any of "pretrain finetune figures" (default all three).
+# STAGES: any of "pretrain finetune figures" (default all three). METHODS (environment): the
+# pretraining methods, default "spd diayn wurl".
 # A smoke test: ... build/release /tmp/fp 2 "pretrain finetune figures" 6000 6000 /tmp/fp/results
 set -eu
 # shellcheck source=scripts/experiments/lib.sh
@@ -31,7 +32,7 @@ res="${7:-docs/results/spd_football_paper}"
 experiment_app spd_football_paper.sh "$build"
 mkdir -p "$out" "$res"
 net="run.threads=1 qmix.rnn_hidden_dim=64 qmix.batch_size=32"
-methods="spd diayn wurl"
+methods="${METHODS:-spd diayn wurl}"
 seeds="1 2 3"
 tasks="pc_ok:3 half_random:1"
 has_stage() { case " $stages " in *" $1 "*) return 0 ;; *) return 1 ;; esac; }

@@ -3,10 +3,12 @@
 //   gwot/graph_structure.hpp   symmetrisation, edges, degrees, node weights
 //   gwot/graph_generators.hpp  seeded synthetic graphs, relabelling
 //   gwot/graph_matching.hpp    graph matching (GWL / S-GWL proximal GW and rounding)
+//   gwot/anchor_matching.hpp   matching of large graphs (anchor-quantized GW)
 //   gwot/matching_metrics.hpp  node and edge correctness, structural-twin classes
 // Each can be included alone.
 #pragma once
 
+#include "gwot/anchor_matching.hpp"
 #include "gwot/graph_generators.hpp"
 #include "gwot/graph_io.hpp"
 #include "gwot/graph_matching.hpp"

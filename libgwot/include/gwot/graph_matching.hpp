@@ -36,6 +36,7 @@
 #include <string_view>
 #include <vector>
 
+#include "gwot/anchor_matching.hpp"
 #include "gwot/error.hpp"
 #include "gwot/graph_structure.hpp"
 #include "gwot/gromov.hpp"
@@ -51,6 +52,13 @@ enum class MatchingRounding {
   Greedy,      ///< S-GWL's node_pair_assignment (greedy by T_st / p_s, G2's nodes in order)
 };
 
+/// Which algorithm match_graphs runs.
+enum class GraphMatchingScheme {
+  Auto,     ///< Dense when the larger graph has at most dense_max_nodes nodes, else Anchors
+  Dense,    ///< the proximal GW of this header: an n1 x n2 plan (memory and time O(n1 n2))
+  Anchors,  ///< match_large_graphs (gwot/anchor_matching.hpp): memory O(E + V K), no plan
+};
+
 /// The scalar type match_graphs computes in.
 enum class MatchingPrecision { Double, Float };
 
@@ -62,6 +70,15 @@ enum class MatchingPrecision { Double, Float };
 /// weights squared times the node weights (about degree / n for unit edges), so a graph
 /// much smaller or denser than the 1004-node PPI graphs wants a proportionally larger beta.
 struct GraphMatchingOptions {
+  /// The algorithm: Auto picks Dense up to dense_max_nodes nodes (the larger graph), Anchors
+  /// above (docs/graph-matching.md, "Large graphs": at 5000 nodes the dense plan and its
+  /// buffers hold about 1 GB and 200 outer iterations take minutes).
+  GraphMatchingScheme scheme = GraphMatchingScheme::Auto;
+  Index dense_max_nodes = 5000;  ///< see scheme
+  /// Options of the Anchors scheme. Of the options below, symmetrize and num_threads apply to
+  /// both schemes (they override anchor_options' own), the others to the Dense scheme only.
+  AnchorMatchingOptions anchor_options = {};
+
   /// Symmetrise both graphs first, 0.5 (A + A^T), as GWL / S-GWL do.
   bool symmetrize = true;
 
@@ -117,6 +134,11 @@ GraphMatchingOptions gwl_reference_options();
 
 /// What match_graphs returns: the matching, the plan it was rounded from, timings and a status.
 struct GraphMatchingResult {
+  /// The scheme that ran (Auto resolved). With Anchors, the fields of the dense GW
+  /// (iterations, gw_value, objective, plan, p, q) stay empty (gw_value and objective NaN),
+  /// and anchor_result holds that scheme's diagnostics.
+  GraphMatchingScheme scheme = GraphMatchingScheme::Dense;
+  AnchorMatchingResult anchor_result;  ///< see scheme
   /// Status of the GW iterations: Converged (relative_tol met), MaxIterations (all outer
   /// iterations run: the normal outcome when relative_tol = 0), NumericalFailure (the plan
   /// is the last finite iterate and the correspondence its rounding).
@@ -174,6 +196,8 @@ Index refine_correspondence(const SparseMatrix<double>& C1, const SparseMatrix<d
 double edge_overlap(const SparseMatrix<double>& C1, const SparseMatrix<double>& C2,
                     const std::vector<Index>& correspondence);
 
+/// "auto", "dense", "anchors".
+std::string_view to_string(GraphMatchingScheme s) noexcept;
 /// "assignment", "greedy"; "double", "float".
 std::string_view to_string(MatchingRounding r) noexcept;
 /// The lower-case name of the value (as the Python module and spd_app spell it).

@@ -1,0 +1,363 @@
+// Anchor-quantized GW matching of large graphs (gwot/anchor_matching.hpp): hop profiles from
+// the highest-degree nodes, the anchors matched by fused GW, members matched inside matched
+// Voronoi cells.
+#include "gwot/anchor_matching.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <numeric>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gwot/assignment.hpp"
+#include "gwot/graph_matching.hpp"
+#include "gwot/graph_structure.hpp"
+#include "gwot/matching_metrics.hpp"
+#include "graph_neighbours.hpp"
+#include "option_rules.hpp"
+#include "validate.hpp"
+
+namespace gwot {
+
+bool AnchorMatchingOptions::is_valid(std::string* why) const {
+  auto bad = [why](std::string m) { return detail::invalid_option(why, std::move(m)); };
+  if (anchors < 0) return bad("anchors must be >= 0 (0 = automatic), got " + std::to_string(anchors));
+  if (anchors == 1) return bad("anchors must be 0 (automatic) or >= 2, got 1");
+  if (!(alpha >= 0 && alpha <= 1)) return bad("alpha must be in [0, 1], got " + std::to_string(alpha));
+  std::string inner;
+  if (!anchor_gw.is_valid(&inner)) return bad("anchor_gw: " + inner);
+  if (!(degree_weight >= 0) || !std::isfinite(degree_weight))
+    return bad("degree_weight must be finite and >= 0, got " + std::to_string(degree_weight));
+  if (leftover_rounds < 0) return bad("leftover_rounds must be >= 0, got " + std::to_string(leftover_rounds));
+  if (max_block < 1) return bad("max_block must be >= 1, got " + std::to_string(max_block));
+  if (refinement_sweeps < 0)
+    return bad("refinement_sweeps must be >= 0, got " + std::to_string(refinement_sweeps));
+  if (num_threads < 0) return bad("num_threads must be >= 0, got " + std::to_string(num_threads));
+  return true;
+}
+
+void AnchorMatchingOptions::validate() const { detail::validate_options("AnchorMatchingOptions", *this); }
+
+Index default_anchor_count(Index n1, Index n2) noexcept {
+  const Index n = std::max(n1, n2), lo = std::min(n1, n2);
+  const auto k = static_cast<Index>(std::llround(4.0 * std::sqrt(static_cast<double>(n))));
+  return std::max<Index>(std::min<Index>(2, lo), std::min(k, lo));
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+constexpr std::uint8_t kUnreachable = 255;
+constexpr int kMaxHop = 254;
+
+/// Compressed neighbour lists (CSR) of the undirected pattern.
+struct Csr {
+  Index n = 0;
+  std::vector<Index> start;  // n + 1
+  std::vector<Index> adj;
+  Index degree(Index v) const { return start[std::size_t(v + 1)] - start[std::size_t(v)]; }
+  bool adjacent(Index u, Index v) const {
+    const auto b = adj.begin() + start[std::size_t(u)], e = adj.begin() + start[std::size_t(u + 1)];
+    return std::binary_search(b, e, v);
+  }
+};
+
+Csr to_csr(const SparseMatrix<double>& A, const char* fn) {
+  const auto nb = detail::neighbours(A, fn);
+  Csr g;
+  g.n = A.rows();
+  g.start.assign(std::size_t(g.n + 1), 0);
+  for (Index v = 0; v < g.n; ++v) g.start[std::size_t(v + 1)] = g.start[std::size_t(v)] + Index(nb[std::size_t(v)].size());
+  g.adj.reserve(std::size_t(g.start.back()));
+  for (const auto& l : nb) g.adj.insert(g.adj.end(), l.begin(), l.end());
+  return g;
+}
+
+/// The K nodes of highest degree, in decreasing degree (ties: the smaller index).
+std::vector<Index> top_degree(const Csr& g, Index K) {
+  std::vector<Index> order(std::size_t(g.n));
+  std::iota(order.begin(), order.end(), Index(0));
+  std::stable_sort(order.begin(), order.end(), [&g](Index a, Index b) { return g.degree(a) > g.degree(b); });
+  order.resize(std::size_t(K));
+  return order;
+}
+
+/// Row-major n x K hop distances from the anchors (one byte each), by one BFS per anchor.
+std::vector<std::uint8_t> hop_profiles(const Csr& g, const std::vector<Index>& anchors, int threads) {
+  const Index n = g.n, K = Index(anchors.size());
+  // Column-major while searching (each thread writes its own columns), then transposed.
+  std::vector<std::uint8_t> col(std::size_t(n) * std::size_t(K), kUnreachable);
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<Index> queue(static_cast<std::size_t>(n));
+#pragma omp for schedule(dynamic, 4)
+    for (Index k = 0; k < K; ++k) {
+      std::uint8_t* d = col.data() + std::size_t(k) * std::size_t(n);
+      Index head = 0, tail = 0;
+      queue[std::size_t(tail++)] = anchors[std::size_t(k)];
+      d[anchors[std::size_t(k)]] = 0;
+      while (head < tail) {
+        const Index u = queue[std::size_t(head++)];
+        const int du = d[u];
+        if (du >= kMaxHop) continue;
+        for (Index e = g.start[std::size_t(u)]; e < g.start[std::size_t(u + 1)]; ++e) {
+          const Index v = g.adj[std::size_t(e)];
+          if (d[v] == kUnreachable) {
+            d[v] = static_cast<std::uint8_t>(du + 1);
+            queue[std::size_t(tail++)] = v;
+          }
+        }
+      }
+    }
+  }
+  std::vector<std::uint8_t> row(col.size());
+  constexpr Index B = 64;
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (Index v0 = 0; v0 < n; v0 += B)
+    for (Index k0 = 0; k0 < K; k0 += B)
+      for (Index v = v0; v < std::min(n, v0 + B); ++v)
+        for (Index k = k0; k < std::min(K, k0 + B); ++k)
+          row[std::size_t(v) * std::size_t(K) + std::size_t(k)] = col[std::size_t(k) * std::size_t(n) + std::size_t(v)];
+  return row;
+}
+
+int profile_l1(const std::uint8_t* a, const std::uint8_t* b, Index K) {
+  int s = 0;
+  for (Index k = 0; k < K; ++k) s += std::abs(int(a[k]) - int(b[k]));
+  return s;
+}
+
+/// Index (0..K-1) of the anchor of rank r (0 = nearest) in the order (hops, anchor index).
+Index ranked_anchor(const std::uint8_t* prof, Index K, int r) {
+  if (r == 0) return Index(std::min_element(prof, prof + K) - prof);
+  std::vector<std::pair<std::uint8_t, Index>> keyed(static_cast<std::size_t>(K));
+  for (Index k = 0; k < K; ++k) keyed[std::size_t(k)] = {prof[k], k};
+  std::nth_element(keyed.begin(), keyed.begin() + r, keyed.end());
+  return keyed[std::size_t(r)].second;
+}
+
+struct Side {
+  const Csr* g = nullptr;
+  const std::uint8_t* prof = nullptr;  // n x K, columns in G1's anchor order
+  std::vector<double> logdeg;
+};
+
+/// Optimal assignment of the members s1 (of G1) to s2 (of G2); writes corr and used.
+void assign_block(const Side& a, const Side& b, Index K, double degree_weight, const std::vector<Index>& s1,
+                  const std::vector<Index>& s2, std::vector<std::pair<Index, Index>>& out) {
+  Matrix<double> C(Index(s1.size()), Index(s2.size()));
+  for (Index i = 0; i < C.rows(); ++i) {
+    const Index v = s1[std::size_t(i)];
+    const std::uint8_t* pv = a.prof + std::size_t(v) * std::size_t(K);
+    for (Index j = 0; j < C.cols(); ++j) {
+      const Index w = s2[std::size_t(j)];
+      C(i, j) = double(profile_l1(pv, b.prof + std::size_t(w) * std::size_t(K), K)) +
+                degree_weight * std::abs(a.logdeg[std::size_t(v)] - b.logdeg[std::size_t(w)]);
+    }
+  }
+  const AssignmentResult r = linear_sum_assignment(C);
+  for (Index i = 0; i < C.rows(); ++i) {
+    const Index j = r.row_to_col(i);
+    if (j >= 0) out.emplace_back(s1[std::size_t(i)], s2[std::size_t(j)]);
+  }
+}
+
+}  // namespace
+
+AnchorMatchingResult match_large_graphs(const SparseMatrix<double>& G1in, const SparseMatrix<double>& G2in,
+                                        const AnchorMatchingOptions& options) {
+  constexpr const char* fn = "match_large_graphs";
+  const auto t0 = Clock::now();
+  options.validate();
+  for (const auto* g : {&G1in, &G2in}) {
+    const char* name = g == &G1in ? "G1" : "G2";
+    if (g->rows() != g->cols())
+      detail::throw_invalid_arg(fn, name, "is not square (" + std::to_string(g->rows()) + " x " +
+                                              std::to_string(g->cols()) + ")");
+    if (g->rows() < 2) detail::throw_invalid_arg(fn, name, "must have at least 2 nodes");
+    for (Index k = 0; k < g->outerSize(); ++k)
+      for (SparseMatrix<double>::InnerIterator it(*g, k); it; ++it)
+        if (!std::isfinite(it.value()))
+          detail::throw_invalid_arg(fn, name, "has a non-finite entry at " + detail::describe_index(it.row(), it.col()));
+  }
+  const SparseMatrix<double> G1 = options.symmetrize ? symmetrize(G1in) : G1in;
+  const SparseMatrix<double> G2 = options.symmetrize ? symmetrize(G2in) : G2in;
+  const Index n1 = G1.rows(), n2 = G2.rows();
+  const Index K = options.anchors > 0 ? options.anchors : default_anchor_count(n1, n2);
+  if (K > std::min(n1, n2))
+    detail::throw_invalid_arg(fn, "options.anchors",
+                              "(" + std::to_string(K) + ") exceeds the smaller graph's " +
+                                  std::to_string(std::min(n1, n2)) + " nodes");
+  const int threads = options.num_threads > 0 ? options.num_threads : omp_get_max_threads();
+
+  AnchorMatchingResult res;
+  const Csr g1 = to_csr(G1, fn), g2 = to_csr(G2, fn);
+
+  // 1-2. Anchors and their hop profiles.
+  auto tp = Clock::now();
+  const std::vector<Index> a1 = top_degree(g1, K), a2 = top_degree(g2, K);
+  const std::vector<std::uint8_t> X1 = hop_profiles(g1, a1, threads);
+  std::vector<std::uint8_t> X2 = hop_profiles(g2, a2, threads);
+  res.profile_bytes = X1.size() + X2.size();
+  res.seconds_profiles = since(tp);
+
+  // 3. The anchors matched by fused GW between their hop-distance matrices.
+  tp = Clock::now();
+  Matrix<double> C1(K, K), C2(K, K), M(K, K);
+  for (Index i = 0; i < K; ++i)
+    for (Index j = 0; j < K; ++j) {
+      C1(i, j) = X1[std::size_t(a1[std::size_t(i)]) * std::size_t(K) + std::size_t(j)];
+      C2(i, j) = X2[std::size_t(a2[std::size_t(i)]) * std::size_t(K) + std::size_t(j)];
+      M(i, j) = std::abs(std::log1p(double(g1.degree(a1[std::size_t(i)]))) -
+                         std::log1p(double(g2.degree(a2[std::size_t(j)]))));
+    }
+  const Vector<double> w = Vector<double>::Constant(K, 1.0 / double(K));
+  GromovOptions go = options.anchor_gw;
+  go.record_history = false;
+  const GromovResult<double> gw = fused_gromov_wasserstein(M, C1, C2, w, w, options.alpha, go);
+  res.status = gw.status;
+  AssignmentOptions ao;
+  ao.maximize = true;
+  const AssignmentResult anchor_match = linear_sum_assignment(gw.plan, ao);
+  std::vector<Index> sigma(anchor_match.row_to_col.begin(), anchor_match.row_to_col.end());  // G1 anchor i -> G2 anchor rank
+  res.anchors1 = a1;
+  res.anchors2.resize(std::size_t(K));
+  for (Index i = 0; i < K; ++i) res.anchors2[std::size_t(i)] = a2[std::size_t(sigma[std::size_t(i)])];
+  {
+    std::vector<Index> rank1(static_cast<std::size_t>(n1), -1);
+    for (Index i = 0; i < K; ++i) rank1[std::size_t(a1[std::size_t(i)])] = i;
+    long long adjacent = 0, kept = 0;
+    for (Index i = 0; i < K; ++i) {
+      const Index u = a1[std::size_t(i)];
+      for (Index e = g1.start[std::size_t(u)]; e < g1.start[std::size_t(u + 1)]; ++e) {
+        const Index j = rank1[std::size_t(g1.adj[std::size_t(e)])];
+        if (j <= i) continue;
+        ++adjacent;
+        kept += g2.adjacent(res.anchors2[std::size_t(i)], res.anchors2[std::size_t(j)]) ? 1 : 0;
+      }
+    }
+    res.anchor_edge_agreement = adjacent > 0 ? double(kept) / double(adjacent) : 0.0;
+  }
+  // G2's profile columns in G1's anchor order.
+  {
+    std::vector<std::uint8_t> tmp(static_cast<std::size_t>(K));
+    for (Index v = 0; v < n2; ++v) {
+      std::uint8_t* r = X2.data() + std::size_t(v) * std::size_t(K);
+      for (Index i = 0; i < K; ++i) tmp[std::size_t(i)] = r[sigma[std::size_t(i)]];
+      std::copy(tmp.begin(), tmp.end(), r);
+    }
+  }
+  res.seconds_anchors = since(tp);
+
+  // 4-5. Members inside matched cells, then leftover rounds, then the rest in blocks.
+  tp = Clock::now();
+  Side s1{&g1, X1.data(), {}}, s2{&g2, X2.data(), {}};
+  for (auto* s : {&s1, &s2}) {
+    s->logdeg.resize(std::size_t(s->g->n));
+    for (Index v = 0; v < s->g->n; ++v) s->logdeg[std::size_t(v)] = std::log1p(double(s->g->degree(v)));
+  }
+  res.correspondence.assign(std::size_t(n1), -1);
+  std::vector<char> used2(std::size_t(n2), 0);
+  const int rounds = static_cast<int>(std::min<Index>(options.leftover_rounds, K - 1)) + 1;
+  for (int r = 0; r < rounds; ++r) {
+    std::vector<std::vector<Index>> cell1(static_cast<std::size_t>(K)), cell2(static_cast<std::size_t>(K));
+    for (Index v = 0; v < n1; ++v)
+      if (res.correspondence[std::size_t(v)] < 0)
+        cell1[std::size_t(ranked_anchor(X1.data() + std::size_t(v) * std::size_t(K), K, r))].push_back(v);
+    for (Index v = 0; v < n2; ++v)
+      if (!used2[std::size_t(v)])
+        cell2[std::size_t(ranked_anchor(X2.data() + std::size_t(v) * std::size_t(K), K, r))].push_back(v);
+    std::vector<std::vector<std::pair<Index, Index>>> found(static_cast<std::size_t>(K));
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+    for (Index k = 0; k < K; ++k) {
+      const auto& c1 = cell1[std::size_t(k)];
+      const auto& c2 = cell2[std::size_t(k)];
+      if (c1.empty() || c2.empty() || Index(c1.size()) > options.max_block || Index(c2.size()) > options.max_block)
+        continue;
+      assign_block(s1, s2, K, options.degree_weight, c1, c2, found[std::size_t(k)]);
+    }
+    Index matched = 0;
+    for (Index k = 0; k < K; ++k) {
+      if (r == 0 && !cell1[std::size_t(k)].empty()) {
+        ++res.cells;
+        res.largest_cell_pair = std::max(res.largest_cell_pair,
+                                         Index(cell1[std::size_t(k)].size()) * Index(cell2[std::size_t(k)].size()));
+      }
+      for (const auto& [v, u] : found[std::size_t(k)]) {
+        res.correspondence[std::size_t(v)] = u;
+        used2[std::size_t(u)] = 1;
+        ++matched;
+      }
+    }
+    (r == 0 ? res.matched_first_round : res.matched_later_rounds) += matched;
+  }
+  // The rest: one assignment, in blocks of at most max_block per side in degree order.
+  {
+    std::vector<Index> u1, u2;
+    for (Index v = 0; v < n1; ++v)
+      if (res.correspondence[std::size_t(v)] < 0) u1.push_back(v);
+    for (Index v = 0; v < n2; ++v)
+      if (!used2[std::size_t(v)]) u2.push_back(v);
+    auto by_degree = [](const Csr& g) {
+      return [&g](Index a, Index b) { return g.degree(a) > g.degree(b); };
+    };
+    std::stable_sort(u1.begin(), u1.end(), by_degree(g1));
+    std::stable_sort(u2.begin(), u2.end(), by_degree(g2));
+    if (!u1.empty() && !u2.empty()) {
+      const Index m = std::max(Index(u1.size()), Index(u2.size()));
+      const Index blocks = (m + options.max_block - 1) / options.max_block;
+      std::vector<std::vector<std::pair<Index, Index>>> found(static_cast<std::size_t>(blocks));
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+      for (Index b = 0; b < blocks; ++b) {
+        auto slice = [b, blocks](const std::vector<Index>& u) {
+          const Index s = Index(u.size());
+          return std::vector<Index>(u.begin() + s * b / blocks, u.begin() + s * (b + 1) / blocks);
+        };
+        const std::vector<Index> b1 = slice(u1), b2 = slice(u2);
+        if (!b1.empty() && !b2.empty()) assign_block(s1, s2, K, options.degree_weight, b1, b2, found[std::size_t(b)]);
+      }
+      for (const auto& f : found)
+        for (const auto& [v, u] : f) {
+          res.correspondence[std::size_t(v)] = u;
+          ++res.matched_last;
+        }
+    }
+  }
+  res.seconds_members = since(tp);
+
+  // 6. Refinement.
+  tp = Clock::now();
+  if (options.refinement_sweeps > 0 && n1 == n2)
+    res.refinement_swaps = refine_correspondence(G1, G2, res.correspondence, options.refinement_sweeps);
+  res.seconds_refinement = since(tp);
+  res.edge_correctness = g1.adj.empty() ? 0.0 : edge_correctness(G1, G2, res.correspondence);
+  res.seconds = since(t0);
+
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "anchor-quantized GW: %lld anchors (fused GW %s, anchor edge agreement %.3f), %lld cells; "
+                "matched %lld in cells, %lld in later rounds, %lld last; edge correctness %.4f; "
+                "%.2f s (profiles %.2f s, anchors %.2f s, members %.2f s, refinement %.2f s)",
+                static_cast<long long>(K), std::string(to_string(gw.status)).c_str(), res.anchor_edge_agreement,
+                static_cast<long long>(res.cells), static_cast<long long>(res.matched_first_round),
+                static_cast<long long>(res.matched_later_rounds), static_cast<long long>(res.matched_last),
+                res.edge_correctness, res.seconds, res.seconds_profiles, res.seconds_anchors, res.seconds_members,
+                res.seconds_refinement);
+  res.message = buf;
+  if (res.anchor_edge_agreement < 0.5)
+    res.message +=
+        "; warning: the anchor matching looks wrong (fewer than half of the anchors' edges kept): the "
+        "graphs' highest-degree nodes are probably not identifiable from the structure (homogeneous "
+        "degrees); the dense scheme (GraphMatchingScheme::Dense) is the one to use if it fits";
+  return res;
+}
+
+}  // namespace gwot
