@@ -47,6 +47,9 @@ TEST_CASE("to_string names every value of every public enum") {
   check_names<NodeWeighting>({{NodeWeighting::Uniform, "uniform"}, {NodeWeighting::Degree, "degree"}});
   check_names<MatchingRounding>({{MatchingRounding::Assignment, "assignment"}, {MatchingRounding::Greedy, "greedy"}});
   check_names<MatchingPrecision>({{MatchingPrecision::Double, "double"}, {MatchingPrecision::Float, "float"}});
+  check_names<GraphMatchingScheme>({{GraphMatchingScheme::Auto, "auto"},
+                                    {GraphMatchingScheme::Dense, "dense"},
+                                    {GraphMatchingScheme::Anchors, "anchors"}});
   // Older names keep their spelling: the loss and the entropic solver as docs and logs print them.
   CHECK(to_string(GWLoss::Square) == "square");
   CHECK(to_string(GWLoss::KL) == "kl");

@@ -1,0 +1,235 @@
+// Tests of gwot/anchor_matching.hpp (match_large_graphs, the anchor-quantized GW scheme) and of
+// match_graphs' choice of scheme: options and input errors, exact recovery of permuted copies,
+// noisy copies, graphs of unequal sizes, independence from the thread count, and the warning on
+// graphs whose anchors cannot be identified.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "gwot/error.hpp"
+#include "gwot/graph.hpp"
+#include "graph_test_util.hpp"
+#include "test_util.hpp"
+
+using gwot::Index;
+using namespace gwot::testing;  // test_util.hpp, graph_test_util.hpp
+using Sp = gwot::SparseMatrix<double>;
+
+namespace {
+
+/// The subgraph of A induced by the nodes 0..m-1.
+Sp leading_subgraph(const Sp& A, Index m) { return Sp(A.topLeftCorner(m, m)); }
+
+/// Fraction of G1's anchors matched to the true image of the anchor.
+double anchor_accuracy(const gwot::AnchorMatchingResult& r, const std::vector<Index>& perm) {
+  Index ok = 0;
+  for (std::size_t k = 0; k < r.anchors1.size(); ++k)
+    ok += perm[std::size_t(r.anchors1[k])] == r.anchors2[k] ? 1 : 0;
+  return double(ok) / double(r.anchors1.size());
+}
+
+}  // namespace
+
+TEST_CASE("AnchorMatchingOptions: defaults valid, invalid options named") {
+  CHECK(gwot::AnchorMatchingOptions{}.is_valid());
+  auto why = [](auto change) {
+    gwot::AnchorMatchingOptions o;
+    change(o);
+    std::string w;
+    CHECK_FALSE(o.is_valid(&w));
+    CHECK_THROWS_AS(o.validate(), gwot::invalid_argument);
+    return w;
+  };
+  CHECK(contains(why([](auto& o) { o.anchors = -1; }), "anchors"));
+  CHECK(contains(why([](auto& o) { o.anchors = 1; }), "anchors"));
+  CHECK(contains(why([](auto& o) { o.alpha = 1.5; }), "alpha"));
+  CHECK(contains(why([](auto& o) { o.alpha = std::nan(""); }), "alpha"));
+  CHECK(contains(why([](auto& o) { o.anchor_gw.max_iter = 0; }), "anchor_gw"));
+  CHECK(contains(why([](auto& o) { o.degree_weight = -1; }), "degree_weight"));
+  CHECK(contains(why([](auto& o) { o.degree_weight = INFINITY; }), "degree_weight"));
+  CHECK(contains(why([](auto& o) { o.leftover_rounds = -1; }), "leftover_rounds"));
+  CHECK(contains(why([](auto& o) { o.max_block = 0; }), "max_block"));
+  CHECK(contains(why([](auto& o) { o.refinement_sweeps = -1; }), "refinement_sweeps"));
+  CHECK(contains(why([](auto& o) { o.num_threads = -1; }), "num_threads"));
+  // Through the front end, the sub-options are named as such.
+  gwot::GraphMatchingOptions g;
+  g.anchor_options.max_block = 0;
+  std::string w;
+  CHECK_FALSE(g.is_valid(&w));
+  CHECK(contains(w, "anchor_options"));
+  g = {};
+  g.dense_max_nodes = -1;
+  CHECK_FALSE(g.is_valid(&w));
+  CHECK(contains(w, "dense_max_nodes"));
+
+  CHECK(gwot::default_anchor_count(10000, 10000) == 400);
+  CHECK(gwot::default_anchor_count(100000, 90000) == 1265);
+  CHECK(gwot::default_anchor_count(3, 1000) == 3);
+  CHECK(gwot::default_anchor_count(2, 2) == 2);
+}
+
+TEST_CASE("match_large_graphs: input errors name the argument") {
+  const Sp G = gwot::barabasi_albert_graph(50, 2, 3);
+  CHECK(contains(message_of([&] { (void)gwot::match_large_graphs(Sp(3, 4), G); }), "G1"));
+  CHECK(contains(message_of([&] { (void)gwot::match_large_graphs(G, Sp(1, 1)); }), "G2"));
+  Sp bad = G;
+  bad.coeffRef(2, 7) = INFINITY;
+  CHECK(contains(message_of([&] { (void)gwot::match_large_graphs(G, bad); }), "G2"));
+  gwot::AnchorMatchingOptions o;
+  o.anchors = 51;
+  const std::string m = message_of([&] { (void)gwot::match_large_graphs(G, G, o); });
+  CHECK(contains(m, "anchors"));
+  CHECK(contains(m, "50"));
+}
+
+TEST_CASE("match_large_graphs: a permuted Barabasi-Albert graph is recovered exactly") {
+  const Index n = 3000;
+  const Sp G = gwot::barabasi_albert_graph(n, 4, 11);
+  const auto perm = gwot::random_permutation(n, 12);
+  const Sp H = gwot::permute_graph(G, perm);
+  gwot::AnchorMatchingOptions o;
+  o.refinement_sweeps = 0;
+  const auto raw = gwot::match_large_graphs(G, H, o);
+  MESSAGE(raw.message);
+  REQUIRE(raw.correspondence.size() == std::size_t(n));
+  CHECK(is_permutation_of_range(raw.correspondence));
+  CHECK(raw.anchors1.size() == std::size_t(gwot::default_anchor_count(n, n)));
+  CHECK(raw.anchors2.size() == raw.anchors1.size());
+  CHECK(anchor_accuracy(raw, perm) >= 0.9);
+  CHECK(raw.anchor_edge_agreement >= 0.9);
+  CHECK(raw.matched_first_round + raw.matched_later_rounds + raw.matched_last == n);
+  CHECK(raw.profile_bytes == std::size_t(2 * n) * raw.anchors1.size());
+  CHECK(gwot::node_correctness(raw.correspondence, perm) >= 0.9);
+  CHECK(raw.message.find("warning") == std::string::npos);
+
+  o.refinement_sweeps = 10;
+  const auto r = gwot::match_large_graphs(G, H, o);
+  CHECK(r.refinement_swaps > 0);
+  CHECK(gwot::node_correctness(r.correspondence, perm) == 1.0);
+  CHECK(r.edge_correctness == 1.0);
+  CHECK(r.seconds >= r.seconds_profiles + r.seconds_anchors);
+
+  // The result does not depend on the number of threads.
+  o.num_threads = 1;
+  const auto one = gwot::match_large_graphs(G, H, o);
+  o.num_threads = 2;
+  const auto two = gwot::match_large_graphs(G, H, o);
+  CHECK(one.correspondence == two.correspondence);
+  CHECK(one.anchors2 == two.anchors2);
+  CHECK(one.correspondence == r.correspondence);
+}
+
+TEST_CASE("match_large_graphs: a graph against itself gives its identity up to structural twins") {
+  const Index n = 800;
+  const Sp G = gwot::barabasi_albert_graph(n, 3, 5);
+  const auto r = gwot::match_large_graphs(G, G);
+  std::vector<Index> identity(static_cast<std::size_t>(n));
+  for (Index i = 0; i < n; ++i) identity[std::size_t(i)] = i;
+  CHECK(gwot::twin_aware_node_correctness(r.correspondence, identity, gwot::structural_twin_classes(G)) == 1.0);
+  CHECK(r.anchors1 == r.anchors2);
+}
+
+TEST_CASE("match_large_graphs: 5 % and 20 % noise edges") {
+  const Index n = 4000;
+  const Sp G = gwot::barabasi_albert_graph(n, 4, 21);
+  for (const double level : {0.05, 0.20}) {
+    const auto perm = gwot::random_permutation(n, 22);
+    const Sp H = gwot::permute_graph(gwot::add_noise_edges(G, level, 23), perm);
+    gwot::AnchorMatchingOptions o;
+    o.refinement_sweeps = 0;
+    const auto raw = gwot::match_large_graphs(G, H, o);
+    const auto r = gwot::match_large_graphs(G, H);
+    const double nc_raw = gwot::node_correctness(raw.correspondence, perm);
+    const double nc = gwot::node_correctness(r.correspondence, perm);
+    MESSAGE("noise " << level << ": node correctness " << nc_raw << " without, " << nc << " with refinement; "
+                     << r.message);
+    CHECK(nc_raw >= 0.85);
+    CHECK(nc >= 0.99);
+    CHECK(nc >= nc_raw);
+    // Noise only adds edges to H, so the true correspondence keeps every edge of G.
+    CHECK(r.edge_correctness >= 0.99);
+  }
+}
+
+TEST_CASE("match_large_graphs: graphs of unequal sizes") {
+  const Index n = 1500, m = 1400;
+  const Sp G = gwot::barabasi_albert_graph(n, 4, 31);
+  const auto perm = gwot::random_permutation(n, 32);
+  const Sp H = gwot::permute_graph(G, perm);
+  // G1 smaller than G2: every node of G1 matched, to distinct nodes of G2.
+  const Sp Gs = leading_subgraph(G, m);
+  const auto small = gwot::match_large_graphs(Gs, H);
+  REQUIRE(small.correspondence.size() == std::size_t(m));
+  CHECK(std::count(small.correspondence.begin(), small.correspondence.end(), Index(-1)) == 0);
+  CHECK(std::set<Index>(small.correspondence.begin(), small.correspondence.end()).size() == std::size_t(m));
+  std::vector<Index> truth(perm.begin(), perm.begin() + m);
+  const double nc_small = gwot::node_correctness(small.correspondence, truth);
+  MESSAGE("1400 of 1500 nodes: node correctness " << nc_small << "; " << small.message);
+  CHECK(nc_small >= 0.8);
+  // G1 larger: n - m nodes of G1 left unmatched (-1), the others to distinct nodes.
+  const auto large = gwot::match_large_graphs(H, Gs);
+  REQUIRE(large.correspondence.size() == std::size_t(n));
+  CHECK(std::count(large.correspondence.begin(), large.correspondence.end(), Index(-1)) == n - m);
+  std::set<Index> images;
+  for (Index v : large.correspondence)
+    if (v >= 0) {
+      CHECK(v < m);
+      images.insert(v);
+    }
+  CHECK(images.size() == std::size_t(m));
+}
+
+TEST_CASE("match_large_graphs: homogeneous degrees make the anchors unidentifiable, and it says so") {
+  // A stochastic block model with 25 % noise edges (docs/graph-matching.md, "Large graphs"):
+  // the highest-degree nodes of the two graphs differ, the anchor matching fails and the
+  // result's own checks (no ground truth used) report it.
+  const Index n = 2000;
+  const Sp G = gwot::stochastic_block_model(n, 8, 40.0 / double(n), 2.0 / double(n), 41);
+  const auto perm = gwot::random_permutation(n, 42);
+  const Sp H = gwot::permute_graph(gwot::add_noise_edges(G, 0.25, 43), perm);
+  const auto r = gwot::match_large_graphs(G, H);
+  MESSAGE(r.message);
+  CHECK(gwot::node_correctness(r.correspondence, perm) < 0.2);
+  CHECK(r.anchor_edge_agreement < 0.5);
+  CHECK(contains(r.message, "warning"));
+  CHECK(is_permutation_of_range(r.correspondence));
+}
+
+TEST_CASE("match_graphs: the scheme follows the size, and the dense-only options are refused") {
+  const Index n = 600;
+  const Sp G = gwot::barabasi_albert_graph(n, 4, 51);
+  const auto perm = gwot::random_permutation(n, 52);
+  const Sp H = gwot::permute_graph(G, perm);
+  gwot::GraphMatchingOptions o;
+  o.dense_max_nodes = 599;  // the graphs are above it: Auto picks Anchors
+  o.num_threads = 1;
+  const auto r = gwot::match_graphs(G, H, o);
+  CHECK(r.scheme == gwot::GraphMatchingScheme::Anchors);
+  CHECK(std::isnan(r.gw_value));
+  CHECK(r.plan.size() == 0);
+  CHECK(r.correspondence == r.anchor_result.correspondence);
+  CHECK(r.message == r.anchor_result.message);
+  CHECK(gwot::node_correctness(r.correspondence, perm) == 1.0);
+  // The same as calling match_large_graphs with the front end's symmetrize and threads.
+  gwot::AnchorMatchingOptions ao;
+  ao.num_threads = 1;
+  CHECK(gwot::match_large_graphs(G, H, ao).correspondence == r.correspondence);
+
+  o.keep_plan = true;
+  CHECK(contains(message_of([&] { (void)gwot::match_graphs(G, H, o); }), "keep_plan"));
+  o.keep_plan = false;
+  o.prior_cost = gwot::Matrix<double>::Zero(n, n);
+  CHECK(contains(message_of([&] { (void)gwot::match_graphs(G, H, o); }), "prior_cost"));
+
+  // At or below dense_max_nodes (and with scheme Dense whatever the size) the dense solver runs.
+  gwot::GraphMatchingOptions d;
+  d.outer_iterations = 3;
+  CHECK(gwot::match_graphs(G, H, d).scheme == gwot::GraphMatchingScheme::Dense);
+  d.dense_max_nodes = 10;
+  d.scheme = gwot::GraphMatchingScheme::Dense;
+  CHECK(gwot::match_graphs(G, H, d).scheme == gwot::GraphMatchingScheme::Dense);
+}
