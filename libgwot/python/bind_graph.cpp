@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "gwot/anchor_matching.hpp"
 #include "gwot/graph_generators.hpp"
 #include "gwot/graph_matching.hpp"
 #include "gwot/graph_structure.hpp"
@@ -16,8 +17,34 @@ namespace gwot_py {
 namespace {
 
 using Graph = gwot::SparseMatrix<double>;
+
+py::dict anchor_matching_to_dict(const gwot::AnchorMatchingResult& r) {
+  py::dict d = result_dict(r);
+  d["correspondence"] = to_index_array(r.correspondence);
+  d["anchors1"] = to_index_array(r.anchors1);
+  d["anchors2"] = to_index_array(r.anchors2);
+  d["anchor_edge_agreement"] = r.anchor_edge_agreement;
+  d["edge_correctness"] = r.edge_correctness;
+  d["matched_first_round"] = r.matched_first_round;
+  d["matched_later_rounds"] = r.matched_later_rounds;
+  d["matched_last"] = r.matched_last;
+  d["cells"] = r.cells;
+  d["largest_cell_pair"] = r.largest_cell_pair;
+  d["refinement_swaps"] = r.refinement_swaps;
+  d["profile_bytes"] = r.profile_bytes;
+  d["seconds"] = r.seconds;
+  d["seconds_profiles"] = r.seconds_profiles;
+  d["seconds_anchors"] = r.seconds_anchors;
+  d["seconds_members"] = r.seconds_members;
+  d["seconds_refinement"] = r.seconds_refinement;
+  return d;
+}
+
 py::dict matching_to_dict(gwot::GraphMatchingResult&& r) {
   py::dict d = result_dict(r);
+  d["scheme"] = std::string(gwot::to_string(r.scheme));
+  d["anchor_result"] =
+      r.scheme == gwot::GraphMatchingScheme::Anchors ? py::object(anchor_matching_to_dict(r.anchor_result)) : py::none();
   d["correspondence"] = to_index_array(r.correspondence);
   d["iterations"] = r.iterations;
   d["inner_iterations"] = r.inner_iterations;
@@ -44,10 +71,40 @@ void bind_matching(py::module_& m) {
       .value("Double", gwot::MatchingPrecision::Double)
       .value("Float", gwot::MatchingPrecision::Float);
 
-  // Field for field (defaults are the C++ defaults); the Python layer lists the properties.
+  py::enum_<gwot::GraphMatchingScheme>(m, "GraphMatchingScheme")
+      .value("Auto", gwot::GraphMatchingScheme::Auto)
+      .value("Dense", gwot::GraphMatchingScheme::Dense)
+      .value("Anchors", gwot::GraphMatchingScheme::Anchors);
+
+  // Field for field (defaults are the C++ defaults; anchor_gw keeps its C++ defaults); the
+  // Python layer lists the properties.
+  using AO = gwot::AnchorMatchingOptions;
+  py::class_<AO>(m, "AnchorMatchingOptions")
+      .def(py::init<>())
+      .def_readwrite("symmetrize", &AO::symmetrize)
+      .def_readwrite("anchors", &AO::anchors)
+      .def_readwrite("alpha", &AO::alpha)
+      .def_readwrite("degree_weight", &AO::degree_weight)
+      .def_readwrite("leftover_rounds", &AO::leftover_rounds)
+      .def_readwrite("max_block", &AO::max_block)
+      .def_readwrite("refinement_sweeps", &AO::refinement_sweeps)
+      .def_readwrite("num_threads", &AO::num_threads)
+      .def("validate", &AO::validate, "throws gwot.InvalidArgument naming the option");
+  m.def(
+      "match_large_graphs",
+      [](const Graph& A, const Graph& B, const AO& opt) {
+        return anchor_matching_to_dict(without_gil([&] { return gwot::match_large_graphs(A, B, opt); }));
+      },
+      py::arg("A"), py::arg("B"), py::arg("options"),
+      "gwot::match_large_graphs; returns a dict (correspondence, status, message, anchors1, anchors2, ...)");
+  m.def("default_anchor_count", &gwot::default_anchor_count, py::arg("n1"), py::arg("n2"));
+
   using O = gwot::GraphMatchingOptions;
   py::class_<O>(m, "GraphMatchingOptions")
       .def(py::init<>())
+      .def_readwrite("scheme", &O::scheme)
+      .def_readwrite("dense_max_nodes", &O::dense_max_nodes)
+      .def_readwrite("anchor_options", &O::anchor_options)
       .def_readwrite("symmetrize", &O::symmetrize)
       .def_readwrite("node_weights", &O::node_weights)
       .def_readwrite("degree_power", &O::degree_power)

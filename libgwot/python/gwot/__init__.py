@@ -11,7 +11,8 @@ Drop-in names for POT and scipy users:
     from gwot import linear_sum_assignment   # scipy.optimize's conventions
 
 Graph matching (gwot::match_graphs) on sparse or dense adjacency matrices, its scores and
-seeded test graphs: match_graphs, gwl_reference_options, node_correctness,
+seeded test graphs: match_graphs, gwl_reference_options, match_large_graphs (10^4 to 10^5
+nodes and more: anchor-quantized GW, no n x m plan), node_correctness,
 twin_aware_node_correctness, structural_twin_classes, edge_correctness, edge_overlap,
 refine_correspondence, barabasi_albert_graph, stochastic_block_model, add_noise_edges,
 random_permutation, permute_graph (graphs come back as scipy.sparse CSR); graph partitioning
@@ -44,6 +45,7 @@ from . import gromov  # ot.gromov-style namespace: gwot.gromov.gromov_wasserstei
 from ._batched import batched_gw, graph_set_discrepancy, dsp_metric
 from ._graph import (
     match_graphs, GraphMatchingResult, gwl_reference_options, default_matching_options,
+    match_large_graphs, default_anchor_count,
     refine_correspondence, edge_overlap,
     node_correctness, structural_twin_classes, twin_aware_node_correctness, edge_correctness,
     symmetrize, count_edges, hop_distances, degrees, node_weights,
@@ -65,6 +67,7 @@ __all__ = [
     "semirelaxed_gromov_wasserstein", "semirelaxed_gromov_wasserstein2",
     "batched_gw", "graph_set_discrepancy", "dsp_metric",
     "match_graphs", "GraphMatchingResult", "gwl_reference_options", "default_matching_options",
+    "match_large_graphs", "default_anchor_count",
     "refine_correspondence", "edge_overlap",
     "node_correctness", "structural_twin_classes", "twin_aware_node_correctness", "edge_correctness",
     "symmetrize", "count_edges", "hop_distances", "degrees", "node_weights",

@@ -7,8 +7,10 @@ convention of the C++ library and of its .truth files.
 
 match_graphs takes the fields of gwot::GraphMatchingOptions as keyword arguments, with the
 C++ names and defaults (docs/graph-matching.md); the enumerations are strings:
-node_weights 'uniform' | 'degree', rounding 'assignment' | 'greedy', precision 'double' |
-'float'; prior_cost is None (no prior) or an n1 x n2 array.
+scheme 'auto' | 'dense' | 'anchors', node_weights 'uniform' | 'degree', rounding
+'assignment' | 'greedy', precision 'double' | 'float'; prior_cost is None (no prior) or an
+n1 x n2 array; anchor_options a dict of match_large_graphs' options.
+match_large_graphs takes the fields of gwot::AnchorMatchingOptions (all but anchor_gw).
 """
 import numpy as np
 
@@ -17,7 +19,9 @@ from . import _common as c
 
 # Names of the option fields, as bound (one property per field of gwot::GraphMatchingOptions).
 _FIELDS = tuple(k for k, v in vars(_gwot.GraphMatchingOptions).items() if isinstance(v, property))
+_ANCHOR_FIELDS = tuple(k for k, v in vars(_gwot.AnchorMatchingOptions).items() if isinstance(v, property))
 _ENUMS = {
+    "scheme": _gwot.GraphMatchingScheme,
     "node_weights": _gwot.NodeWeighting,
     "rounding": _gwot.MatchingRounding,
     "precision": _gwot.MatchingPrecision,
@@ -53,10 +57,27 @@ def _enum(func, key, value):
     return members[value.lower()]
 
 
+def _anchor_options(func, options):
+    """gwot::AnchorMatchingOptions from a dict of its fields."""
+    opt = _gwot.AnchorMatchingOptions()
+    if not isinstance(options, dict):
+        raise TypeError(f"{func}(): anchor options must be a dict, got {type(options).__name__}")
+    for k, v in options.items():
+        if k not in _ANCHOR_FIELDS:
+            raise TypeError(f"{func}() got an unexpected anchor option '{k}' (valid: {', '.join(_ANCHOR_FIELDS)})")
+        try:
+            setattr(opt, k, v)
+        except TypeError:
+            raise TypeError(f"{func}(): anchor option '{k}' cannot be {v!r} ({type(v).__name__})") from None
+    return opt
+
+
 def _set_option(opt, func, key, value):
     if key not in _FIELDS:
         raise TypeError(f"{func}() got an unexpected option '{key}' (valid: {', '.join(_FIELDS)})")
-    if key in _ENUMS:
+    if key == "anchor_options":
+        value = _anchor_options(func, {} if value is None else value)
+    elif key in _ENUMS:
         value = _enum(func, key, value)
     elif key == "prior_cost":
         value = np.empty((0, 0)) if value is None else c.dense(c.as_numeric(value, key, ndim=2), np.float64)
@@ -74,6 +95,8 @@ def _options_dict(opt):
             v = v.name.lower()
         elif k == "prior_cost":
             v = None if v.size == 0 else v
+        elif k == "anchor_options":
+            v = {a: getattr(v, a) for a in _ANCHOR_FIELDS}
         d[k] = v
     return d
 
@@ -92,9 +115,11 @@ def default_matching_options():
 
 class GraphMatchingResult:
     """What match_graphs returns: correspondence (int64 array, -1 = unmatched), status
-    ('converged' | 'max_iterations' | 'numerical_failure'), message, iterations (outer, all
-    stages), inner_iterations, gw_value, objective, plan (n1 x n2 array with keep_plan=True,
-    else None), p, q (node weights), seconds, seconds_gw, seconds_rounding, refinement_swaps."""
+    ('converged' | 'max_iterations' | 'numerical_failure'), message, scheme ('dense' |
+    'anchors'), iterations (outer, all stages), inner_iterations, gw_value, objective, plan
+    (n1 x n2 array with keep_plan=True, else None), p, q (node weights), seconds, seconds_gw,
+    seconds_rounding, refinement_swaps; with the anchors scheme the dense fields are empty
+    (gw_value NaN) and anchor_result holds match_large_graphs' dict (else None)."""
 
     def __init__(self, d):
         self.__dict__.update(d)
@@ -107,7 +132,8 @@ class GraphMatchingResult:
 def match_graphs(A, B, gwl=False, warn=True, **options):
     """Matches graph A (n1 nodes) to graph B (n2 nodes) by proximal GW (gwot::match_graphs).
 
-    options: the fields of gwot::GraphMatchingOptions (symmetrize, node_weights, degree_power,
+    options: the fields of gwot::GraphMatchingOptions (scheme, dense_max_nodes, anchor_options,
+    symmetrize, node_weights, degree_power,
     degree_offset, beta, beta_start, annealing_stages, outer_iterations, inner_iterations,
     relative_tol, node_prior, prior_cost, prior_cost_weight, rounding, refinement_sweeps,
     precision, num_threads, keep_plan), starting from the C++ defaults, or from GWL's setting
@@ -125,6 +151,31 @@ def match_graphs(A, B, gwl=False, warn=True, **options):
     elif warn and r.status == "max_iterations" and opt.relative_tol > 0:
         c.warn(f"match_graphs did not converge: {r.message}. You might want to increase outer_iterations.")
     return r
+
+
+def match_large_graphs(A, B, warn=True, **options):
+    """Matches graph A (n1 nodes) to graph B (n2 nodes) by anchor-quantized GW
+    (gwot::match_large_graphs: hop profiles from the highest-degree nodes, the anchors matched by
+    fused GW, members inside matched cells, swap refinement); memory O(E + V K), no n1 x n2 plan.
+
+    options: the fields of gwot::AnchorMatchingOptions (symmetrize, anchors, alpha,
+    degree_weight, leftover_rounds, max_block, refinement_sweeps, num_threads). Returns a dict:
+    correspondence, status, message, anchors1, anchors2, anchor_edge_agreement,
+    edge_correctness, matched_first_round, matched_later_rounds, matched_last, cells,
+    largest_cell_pair, refinement_swaps, profile_bytes and the seconds of each step. The GIL is
+    released while it runs. A UserWarning when the anchors look mismatched (the message's
+    warning: graphs with homogeneous degrees)."""
+    opt = _anchor_options("match_large_graphs", options)
+    r = _gwot.match_large_graphs(_graph(A, "A"), _graph(B, "B"), opt)
+    if warn and "warning" in r["message"]:
+        c.warn(f"match_large_graphs: {r['message']}")
+    return r
+
+
+def default_anchor_count(n1, n2):
+    """The number of anchors match_large_graphs uses by default: round(4 sqrt(max(n1, n2))),
+    at least 2, at most min(n1, n2)."""
+    return _gwot.default_anchor_count(int(n1), int(n2))
 
 
 def refine_correspondence(A, B, correspondence, max_sweeps=10):
