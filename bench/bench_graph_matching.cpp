@@ -9,6 +9,11 @@
 //     included, which also forms p q^T).
 //     Double up to n = 5000, float above (a 20000 x 20000 float plan is 1.6 GB and the solver
 //     keeps a handful of plan-sized buffers: about 10 GB in all at n = 20000).
+//   BM_AnchorMatch_BA/<n> and BM_AnchorMatch_SBM/<n>: gwot::match_large_graphs with its defaults
+//     (anchor-quantized GW, one thread) on the same pairs, n = 10^3 .. 10^5; counters: node
+//     correctness (%), anchors, profile MB, and the seconds of the profiles, the anchors' GW
+//     and the members (the SBM rows show the scheme's failure on homogeneous degrees,
+//     docs/graph-matching.md, "Large graphs").
 //   BM_PPI_Match/<level>: gwot::match_graphs with its default options on yeast_clean against
 //     yeast_noise<level>; counters: node correctness (%), outer iterations. The data directory
 //     is $GWOT_PPI_DIR, else ../shared/data/ppi next to the source tree; skipped (with an
@@ -85,6 +90,29 @@ void BM_SparsePPA_SBM(benchmark::State& state) {
   else run_ppa<float>(state, P);
 }
 
+void run_anchors(benchmark::State& state, bool ba) {
+  const gwot::Index n = state.range(0);
+  const GraphPair P = make_pair(ba, n);
+  const auto perm = gwot::random_permutation(n, 3);
+  gwot::AnchorMatchingOptions o;
+  o.num_threads = 1;
+  gwot::AnchorMatchingResult r;
+  for (auto _ : state) {
+    r = gwot::match_large_graphs(P.G, P.H, o);
+    benchmark::DoNotOptimize(r.correspondence.data());
+  }
+  state.counters["node_correctness_pct"] = 100.0 * gwot::node_correctness(r.correspondence, perm);
+  state.counters["anchors"] = double(r.anchors1.size());
+  state.counters["profile_MB"] = double(r.profile_bytes) / 1e6;
+  state.counters["s_profiles"] = r.seconds_profiles;
+  state.counters["s_anchors"] = r.seconds_anchors;
+  state.counters["s_members"] = r.seconds_members;
+  state.counters["s_refinement"] = r.seconds_refinement;
+}
+
+void BM_AnchorMatch_BA(benchmark::State& state) { run_anchors(state, true); }
+void BM_AnchorMatch_SBM(benchmark::State& state) { run_anchors(state, false); }
+
 fs::path ppi_dir() {
   if (const char* e = std::getenv("GWOT_PPI_DIR")) return e;
   return fs::path(__FILE__).parent_path().parent_path().parent_path() / "shared" / "data" / "ppi";
@@ -122,4 +150,6 @@ BENCHMARK(BM_SparsePPA_BA)
 BENCHMARK(BM_SparsePPA_SBM)
     ->Args({1000, 5})->Args({2000, 5})->Args({5000, 3})->Args({10000, 2})->Args({20000, 1})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_AnchorMatch_BA)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_AnchorMatch_SBM)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_PPI_Match)->Arg(5)->Arg(25)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
