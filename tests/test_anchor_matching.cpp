@@ -13,6 +13,7 @@
 #include "gwot/error.hpp"
 #include "gwot/graph.hpp"
 #include "graph_test_util.hpp"
+#include "hop_profiles.hpp"
 #include "test_util.hpp"
 
 using gwot::Index;
@@ -33,6 +34,38 @@ double anchor_accuracy(const gwot::AnchorMatchingResult& r, const std::vector<In
 }
 
 }  // namespace
+
+TEST_CASE("hop_profiles: the bit-parallel search equals one breadth-first search per anchor") {
+  // Two components (a BA graph and a path, which needs many levels), 150 anchors (three
+  // batches, the last partial), anchors repeated, one thread and three.
+  const Sp ba = gwot::barabasi_albert_graph(300, 2, 9);
+  const Index path = 90, n = 300 + path;
+  std::vector<Eigen::Triplet<double, Index>> t;
+  for (Index k = 0; k < ba.outerSize(); ++k)
+    for (Sp::InnerIterator it(ba, k); it; ++it) t.emplace_back(it.row(), it.col(), 1.0);
+  for (Index v = 300; v + 1 < n; ++v) t.emplace_back(v, v + 1, 1.0);
+  Sp A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  std::vector<Index> anchors;
+  for (Index k = 0; k < 150; ++k) anchors.push_back((k * 37) % n);
+  anchors.push_back(anchors[3]);
+  anchors.push_back(n - 1);
+  const gwot::Matrix<double> H = dense(gwot::hop_distances(A, 1000));
+  const auto g = gwot::detail::neighbour_csr(A, "test");
+  for (int threads : {1, 3}) {
+    const auto X = gwot::detail::hop_profiles(g, anchors, threads);
+    REQUIRE(X.size() == std::size_t(n) * anchors.size());
+    Index wrong = 0;
+    for (std::size_t k = 0; k < anchors.size(); ++k)
+      for (Index v = 0; v < n; ++v) {
+        const Index a = anchors[k];
+        const double h = H(a, v);
+        const int want = a == v ? 0 : h == 0 ? 255 : int(h);
+        wrong += X[std::size_t(v) * anchors.size() + k] == want ? 0 : 1;
+      }
+    CHECK(wrong == 0);
+  }
+}
 
 TEST_CASE("AnchorMatchingOptions: defaults valid, invalid options named") {
   CHECK(gwot::AnchorMatchingOptions{}.is_valid());

@@ -19,7 +19,7 @@
 #include "gwot/graph_matching.hpp"
 #include "gwot/graph_structure.hpp"
 #include "gwot/matching_metrics.hpp"
-#include "graph_neighbours.hpp"
+#include "hop_profiles.hpp"
 #include "option_rules.hpp"
 #include "validate.hpp"
 
@@ -55,78 +55,15 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-constexpr std::uint8_t kUnreachable = 255;
-constexpr int kMaxHop = 254;
-
-/// Compressed neighbour lists (CSR) of the undirected pattern.
-struct Csr {
-  Index n = 0;
-  std::vector<Index> start;  // n + 1
-  std::vector<Index> adj;
-  Index degree(Index v) const { return start[std::size_t(v + 1)] - start[std::size_t(v)]; }
-  bool adjacent(Index u, Index v) const {
-    const auto b = adj.begin() + start[std::size_t(u)], e = adj.begin() + start[std::size_t(u + 1)];
-    return std::binary_search(b, e, v);
-  }
-};
-
-Csr to_csr(const SparseMatrix<double>& A, const char* fn) {
-  const auto nb = detail::neighbours(A, fn);
-  Csr g;
-  g.n = A.rows();
-  g.start.assign(std::size_t(g.n + 1), 0);
-  for (Index v = 0; v < g.n; ++v) g.start[std::size_t(v + 1)] = g.start[std::size_t(v)] + Index(nb[std::size_t(v)].size());
-  g.adj.reserve(std::size_t(g.start.back()));
-  for (const auto& l : nb) g.adj.insert(g.adj.end(), l.begin(), l.end());
-  return g;
-}
+using detail::NeighbourCsr;
 
 /// The K nodes of highest degree, in decreasing degree (ties: the smaller index).
-std::vector<Index> top_degree(const Csr& g, Index K) {
-  std::vector<Index> order(std::size_t(g.n));
+std::vector<Index> top_degree(const NeighbourCsr& g, Index K) {
+  std::vector<Index> order(static_cast<std::size_t>(g.n));
   std::iota(order.begin(), order.end(), Index(0));
   std::stable_sort(order.begin(), order.end(), [&g](Index a, Index b) { return g.degree(a) > g.degree(b); });
-  order.resize(std::size_t(K));
+  order.resize(static_cast<std::size_t>(K));
   return order;
-}
-
-/// Row-major n x K hop distances from the anchors (one byte each), by one BFS per anchor.
-std::vector<std::uint8_t> hop_profiles(const Csr& g, const std::vector<Index>& anchors, int threads) {
-  const Index n = g.n, K = Index(anchors.size());
-  // Column-major while searching (each thread writes its own columns), then transposed.
-  std::vector<std::uint8_t> col(std::size_t(n) * std::size_t(K), kUnreachable);
-#pragma omp parallel num_threads(threads)
-  {
-    std::vector<Index> queue(static_cast<std::size_t>(n));
-#pragma omp for schedule(dynamic, 4)
-    for (Index k = 0; k < K; ++k) {
-      std::uint8_t* d = col.data() + std::size_t(k) * std::size_t(n);
-      Index head = 0, tail = 0;
-      queue[std::size_t(tail++)] = anchors[std::size_t(k)];
-      d[anchors[std::size_t(k)]] = 0;
-      while (head < tail) {
-        const Index u = queue[std::size_t(head++)];
-        const int du = d[u];
-        if (du >= kMaxHop) continue;
-        for (Index e = g.start[std::size_t(u)]; e < g.start[std::size_t(u + 1)]; ++e) {
-          const Index v = g.adj[std::size_t(e)];
-          if (d[v] == kUnreachable) {
-            d[v] = static_cast<std::uint8_t>(du + 1);
-            queue[std::size_t(tail++)] = v;
-          }
-        }
-      }
-    }
-  }
-  std::vector<std::uint8_t> row(col.size());
-  constexpr Index B = 64;
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (Index v0 = 0; v0 < n; v0 += B)
-    for (Index k0 = 0; k0 < K; k0 += B)
-      for (Index v = v0; v < std::min(n, v0 + B); ++v)
-        for (Index k = k0; k < std::min(K, k0 + B); ++k)
-          row[std::size_t(v) * std::size_t(K) + std::size_t(k)] = col[std::size_t(k) * std::size_t(n) + std::size_t(v)];
-  return row;
 }
 
 int profile_l1(const std::uint8_t* a, const std::uint8_t* b, Index K) {
@@ -145,7 +82,7 @@ Index ranked_anchor(const std::uint8_t* prof, Index K, int r) {
 }
 
 struct Side {
-  const Csr* g = nullptr;
+  const NeighbourCsr* g = nullptr;
   const std::uint8_t* prof = nullptr;  // n x K, columns in G1's anchor order
   std::vector<double> logdeg;
 };
@@ -199,13 +136,13 @@ AnchorMatchingResult match_large_graphs(const SparseMatrix<double>& G1in, const 
   const int threads = options.num_threads > 0 ? options.num_threads : omp_get_max_threads();
 
   AnchorMatchingResult res;
-  const Csr g1 = to_csr(G1, fn), g2 = to_csr(G2, fn);
+  const NeighbourCsr g1 = detail::neighbour_csr(G1, fn), g2 = detail::neighbour_csr(G2, fn);
 
   // 1-2. Anchors and their hop profiles.
   auto tp = Clock::now();
   const std::vector<Index> a1 = top_degree(g1, K), a2 = top_degree(g2, K);
-  const std::vector<std::uint8_t> X1 = hop_profiles(g1, a1, threads);
-  std::vector<std::uint8_t> X2 = hop_profiles(g2, a2, threads);
+  const std::vector<std::uint8_t> X1 = detail::hop_profiles(g1, a1, threads);
+  std::vector<std::uint8_t> X2 = detail::hop_profiles(g2, a2, threads);
   res.profile_bytes = X1.size() + X2.size();
   res.seconds_profiles = since(tp);
 
@@ -306,7 +243,7 @@ AnchorMatchingResult match_large_graphs(const SparseMatrix<double>& G1in, const 
       if (res.correspondence[std::size_t(v)] < 0) u1.push_back(v);
     for (Index v = 0; v < n2; ++v)
       if (!used2[std::size_t(v)]) u2.push_back(v);
-    auto by_degree = [](const Csr& g) {
+    auto by_degree = [](const NeighbourCsr& g) {
       return [&g](Index a, Index b) { return g.degree(a) > g.degree(b); };
     };
     std::stable_sort(u1.begin(), u1.end(), by_degree(g1));
