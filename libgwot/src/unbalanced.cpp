@@ -27,32 +27,26 @@ namespace {
 /// The rows [first, second) of n that thread t of T works on: even blocks, in order.
 inline std::pair<Index, Index> row_block(Index n, Index t, Index T) { return {n * t / T, n * (t + 1) / T}; }
 
-/// out = K x, the rows split evenly between the threads, each block by Eigen's vectorised
-/// matrix-vector product (K row-major: every row a contiguous dot product).
+/// One iteration's two products in a single pass over K (row-major), which is what bounds the
+/// iteration once K leaves the caches (2000 x 2000 doubles: 32 MB): for each row i, (K v)_i,
+/// then u_i = (a_i / (K v)_i)^phi, then u_i K(i, :) added into the thread's row of `partial`
+/// while the row is still in cache. Ktu = the sum of the threads' rows (K^T u).
 template <class S>
-void rows_times(const Matrix<S>& K, const Vector<S>& x, Vector<S>& out, int threads) {
-  const Index n = K.rows();
-#pragma omp parallel num_threads(threads)
-  {
-    const auto [r0, r1] = row_block(n, omp_get_thread_num(), omp_get_num_threads());
-    if (r1 > r0) out.segment(r0, r1 - r0).noalias() = K.middleRows(r0, r1 - r0) * x;
-  }
-}
-
-/// out = K^T x without a transposed copy of K: each thread adds x_i K(i, :) over its rows
-/// into its own row vector (contiguous, vectorised), and the threads' sums are added.
-template <class S>
-void columns_times(const Matrix<S>& K, const Vector<S>& x, Vector<S>& out, int threads,
-                   Matrix<S>& partial) {
+void fused_pass(const Matrix<S>& K, const Vector<S>& a, double phi, const Vector<S>& v, Vector<S>& u,
+                Vector<S>& Ktu, int threads, Matrix<S>& partial) {
   const Index n = K.rows(), m = K.cols();
   partial.setZero(threads, m);
 #pragma omp parallel num_threads(threads)
   {
     const auto [r0, r1] = row_block(n, omp_get_thread_num(), omp_get_num_threads());
     auto acc = partial.row(omp_get_thread_num());
-    for (Index i = r0; i < r1; ++i) acc.noalias() += x[i] * K.row(i);
+    for (Index i = r0; i < r1; ++i) {
+      const auto row = K.row(i);
+      u[i] = S(std::pow(double(a[i]) / double(row.dot(v)), phi));
+      acc.noalias() += u[i] * row;
+    }
   }
-  out = partial.colwise().sum().transpose();
+  Ktu = partial.colwise().sum().transpose();
 }
 
 template <class S>
@@ -99,15 +93,13 @@ UnbalancedResult<S> solve(VectorCRef<S> a_in, VectorCRef<S> b_in, MatrixCRef<S> 
 
   UnbalancedResult<S> r;
   Vector<S> u = Vector<S>::Constant(n, S(1.0 / double(n))), v = Vector<S>::Constant(m, S(1.0 / double(m)));
-  Vector<S> Kv(n), Ktu(m), u_prev, v_prev;
+  Vector<S> Ktu(m), u_prev, v_prev;
   Matrix<S> partial;
   r.status = Status::MaxIterations;
   for (int it = 0; it < o.max_iter; ++it) {
     u_prev = u;
     v_prev = v;
-    rows_times(K, v, Kv, threads);
-    for (Index i = 0; i < n; ++i) u[i] = S(std::pow(double(a[i]) / double(Kv[i]), phi));
-    columns_times(K, u, Ktu, threads, partial);
+    fused_pass(K, a, phi, v, u, Ktu, threads, partial);
     for (Index j = 0; j < m; ++j) v[j] = S(std::pow(double(b[j]) / double(Ktu[j]), phi));
     r.iterations = it + 1;
     if ((Ktu.array() == S(0)).any() || !u.allFinite() || !v.allFinite()) {
