@@ -26,7 +26,6 @@ include(GwotCompileTime)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-find_package(SuiteSparse REQUIRED COMPONENTS cholmod)
 
 add_subdirectory(libgwot)
 

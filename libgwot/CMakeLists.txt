@@ -46,8 +46,7 @@ target_compile_features(gwot_objects PUBLIC cxx_std_20)
 # (AVX-512: 64) and a consumer built without it (16) would free each other's buffers with the
 # wrong allocator. Fix the value for the library and every consumer (PUBLIC), for any ISA.
 target_compile_definitions(gwot_objects PUBLIC EIGEN_MAX_ALIGN_BYTES=64)
-target_link_libraries(gwot_objects PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX SuiteSparse::cholmod
-  PRIVATE gwot_build_flags)
+target_link_libraries(gwot_objects PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE gwot_build_flags)
 
 add_library(gwot SHARED $<TARGET_OBJECTS:gwot_objects>)
 add_library(gwot_static STATIC $<TARGET_OBJECTS:gwot_objects>)
@@ -63,8 +62,6 @@ foreach(t gwot gwot_static)
   # Sanitizer runtimes must reach the final link of anything built in this tree.
   target_link_libraries(${t} PRIVATE $<BUILD_INTERFACE:gwot_build_flags>)
 endforeach()
-target_link_libraries(gwot PRIVATE SuiteSparse::cholmod)
-target_link_libraries(gwot_static PUBLIC $<BUILD_INTERFACE:SuiteSparse::cholmod> $<INSTALL_INTERFACE:SuiteSparse::cholmod>)
 set_target_properties(gwot PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   EXPORT_NAME gwot)
 set_target_properties(gwot_static PROPERTIES OUTPUT_NAME gwot EXPORT_NAME gwot_static
@@ -88,7 +85,6 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/gwotConfigVersion.c
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gwotConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/gwotConfigVersion.cmake
-  ${PROJECT_SOURCE_DIR}/cmake/FindSuiteSparse.cmake
   DESTINATION ${GWOT_CMAKE_DIR})
 
 # pkg-config: `pkg-config --cflags --libs gwot`

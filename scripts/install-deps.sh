@@ -6,7 +6,7 @@
 set -eu
 
 PACKAGES="g++ cmake ninja-build pkg-config make
-libeigen3-dev libsuitesparse-dev libbenchmark-dev doctest-dev
+libeigen3-dev libbenchmark-dev doctest-dev
 python3 python3-dev pybind11-dev python3-pytest python3-numpy python3-scipy python3-pot libopenblas0-pthread
 python3-setuptools python3-wheel python3-build python3-venv
 libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libopenmpi-dev openmpi-bin doxygen
