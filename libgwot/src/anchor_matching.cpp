@@ -87,7 +87,8 @@ struct Side {
   std::vector<double> logdeg;
 };
 
-/// Optimal assignment of the members s1 (of G1) to s2 (of G2); writes corr and used.
+/// Optimal assignment of the members s1 (of G1) to s2 (of G2) on the cost of the header comment
+/// (step 5); appends the matched pairs (v, w) to out.
 void assign_block(const Side& a, const Side& b, Index K, double degree_weight, const std::vector<Index>& s1,
                   const std::vector<Index>& s2, std::vector<std::pair<Index, Index>>& out) {
   Matrix<double> C(Index(s1.size()), Index(s2.size()));
