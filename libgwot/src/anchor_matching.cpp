@@ -115,17 +115,8 @@ AnchorMatchingResult match_large_graphs(const SparseMatrix<double>& G1in, const 
   constexpr const char* fn = "match_large_graphs";
   const auto t0 = Clock::now();
   options.validate();
-  for (const auto* g : {&G1in, &G2in}) {
-    const char* name = g == &G1in ? "G1" : "G2";
-    if (g->rows() != g->cols())
-      detail::throw_invalid_arg(fn, name, "is not square (" + std::to_string(g->rows()) + " x " +
-                                              std::to_string(g->cols()) + ")");
-    if (g->rows() < 2) detail::throw_invalid_arg(fn, name, "must have at least 2 nodes");
-    for (Index k = 0; k < g->outerSize(); ++k)
-      for (SparseMatrix<double>::InnerIterator it(*g, k); it; ++it)
-        if (!std::isfinite(it.value()))
-          detail::throw_invalid_arg(fn, name, "has a non-finite entry at " + detail::describe_index(it.row(), it.col()));
-  }
+  detail::require_graph(fn, "G1", G1in, 2);
+  detail::require_graph(fn, "G2", G2in, 2);
   const SparseMatrix<double> G1 = options.symmetrize ? symmetrize(G1in) : G1in;
   const SparseMatrix<double> G2 = options.symmetrize ? symmetrize(G2in) : G2in;
   const Index n1 = G1.rows(), n2 = G2.rows();

@@ -322,18 +322,8 @@ GraphMatchingResult match_graphs(const SparseMatrix<double>& G1, const SparseMat
   constexpr const char* fn = "match_graphs";
   const auto t0 = Clock::now();
   options.validate();
-  for (const auto* g : {&G1, &G2}) {
-    const char* name = g == &G1 ? "G1" : "G2";
-    if (g->rows() != g->cols())
-      detail::throw_invalid_arg(fn, name, "is not square (" + std::to_string(g->rows()) + " x " +
-                                              std::to_string(g->cols()) + ")");
-    if (g->rows() == 0) detail::throw_invalid_arg(fn, name, "has no nodes");
-    for (Index k = 0; k < g->outerSize(); ++k)
-      for (SparseMatrix<double>::InnerIterator it(*g, k); it; ++it)
-        if (!std::isfinite(it.value()))
-          detail::throw_invalid_arg(fn, name, "has a non-finite entry at " +
-                                                  detail::describe_index(it.row(), it.col()));
-  }
+  detail::require_graph(fn, "G1", G1, 1);
+  detail::require_graph(fn, "G2", G2, 1);
   const Index n1 = G1.rows(), n2 = G2.rows();
   const GraphMatchingScheme scheme =
       options.scheme != GraphMatchingScheme::Auto ? options.scheme

@@ -89,4 +89,18 @@ void validate_options(const char* name, const Options& options) {
   if (!options.is_valid(&why)) throw_invalid(name, why);
 }
 
+/// Rejects a graph (sparse adjacency) that is not square, has fewer than min_nodes nodes, or
+/// has a non-finite entry; the messages name the argument (e.g. "G1").
+inline void require_graph(const char* function, const char* arg, const SparseMatrix<double>& g, Index min_nodes) {
+  if (g.rows() != g.cols())
+    throw_invalid_arg(function, arg, "is not square (" + std::to_string(g.rows()) + " x " + std::to_string(g.cols()) + ")");
+  if (g.rows() < min_nodes)
+    throw_invalid_arg(function, arg, min_nodes == 1 ? std::string("has no nodes")
+                                                    : "must have at least " + std::to_string(min_nodes) + " nodes");
+  for (Index k = 0; k < g.outerSize(); ++k)
+    for (SparseMatrix<double>::InnerIterator it(g, k); it; ++it)
+      if (!std::isfinite(it.value()))
+        throw_invalid_arg(function, arg, "has a non-finite entry at " + describe_index(it.row(), it.col()));
+}
+
 }  // namespace gwot::detail
