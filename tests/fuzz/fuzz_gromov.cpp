@@ -3,6 +3,8 @@
 // plan is finite and non-negative unless a numerical failure is reported; a CG plan has the
 // marginals p, q (CG solves exact OT sub-problems); the reported value is GW of the plan
 // (sum_ijkl L(C1_ik, C2_jl) T_ij T_kl, by its definition) and is >= 0 for the square loss. Anything else must be gwot::invalid_argument.
+#include <algorithm>
+
 #include "fuzz_input.hpp"
 #include "gwot/error.hpp"
 #include "gwot/gromov.hpp"
@@ -32,8 +34,12 @@ void check_plan(const gwot::GromovResult<double>& r, const Mat& C1, const Mat& C
   // matrices that are not symmetric the value is then that of the symmetrised problem.
   const bool promise_broken = sym == gwot::Symmetry::Symmetric && (C1 != C1.transpose() || C2 != C2.transpose());
   if (fused || !std::isfinite(r.value) || promise_broken) return;
+  // The value is a quadratic form in the plan: its rounding scales with the plan's own mass,
+  // which differs from p's when the inner solves failed (denormal weights with epsilon 1e-300
+  // gave a plan of mass 0.4 for weights summing to 1.5e-323: value 4e20, exact to 5e-16).
+  const double plan_mass = std::max(mass, r.plan.sum());
   const double scale = 1.0 + (C1.cwiseAbs().maxCoeff() + C2.cwiseAbs().maxCoeff()) *
-                                  (C1.cwiseAbs().maxCoeff() + C2.cwiseAbs().maxCoeff()) * mass * mass;
+                                  (C1.cwiseAbs().maxCoeff() + C2.cwiseAbs().maxCoeff()) * plan_mass * plan_mass;
   if (loss == gwot::GWLoss::Square) {
     gwot_fuzz::require(r.value >= -1e-9 * scale, "gromov: negative square-loss GW value");
     // GW of the plan by its definition, sum_ijkl (C1_ik - C2_jl)^2 T_ij T_kl (at most 5^4
