@@ -162,6 +162,10 @@ SemiRelaxedGromovResult solve(const C1Type& C1, MatrixCRef<double> C2, VectorCRe
     r.frank_wolfe_gap = dot(G, T) - at_vertex;
     ++r.iterations;
     if (!(r.frank_wolfe_gap > 0)) {  // no descent direction: stationary
+      // X minimises <G, .> over the feasible set, T is in it, so the gap is >= 0 in exact
+      // arithmetic; a value a few ulps below 0 is rounding (-5.6e-17 seen under clang with
+      // AVX-512) and is reported as the 0 it is. NaN stays NaN.
+      if (r.frank_wolfe_gap < 0) r.frank_wolfe_gap = 0.0;
       r.status = Status::Converged;
       break;
     }
