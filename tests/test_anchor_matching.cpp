@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <string>
 #include <vector>
@@ -24,6 +25,19 @@ namespace {
 
 /// The subgraph of A induced by the nodes 0..m-1.
 Sp leading_subgraph(const Sp& A, Index m) { return Sp(A.topLeftCorner(m, m)); }
+
+/// A Barabasi-Albert graph G (m = 4, seed), a permutation (seed + 1) and H = G permuted.
+struct PermutedPair {
+  Sp G, H;
+  std::vector<Index> perm;
+};
+PermutedPair permuted_ba(Index n, std::uint64_t seed) {
+  PermutedPair P;
+  P.G = gwot::barabasi_albert_graph(n, 4, seed);
+  P.perm = gwot::random_permutation(n, seed + 1);
+  P.H = gwot::permute_graph(P.G, P.perm);
+  return P;
+}
 
 /// Fraction of G1's anchors matched to the true image of the anchor.
 double anchor_accuracy(const gwot::AnchorMatchingResult& r, const std::vector<Index>& perm) {
@@ -121,9 +135,9 @@ TEST_CASE("match_large_graphs: input errors name the argument") {
 
 TEST_CASE("match_large_graphs: a permuted Barabasi-Albert graph is recovered exactly") {
   const Index n = 3000;
-  const Sp G = gwot::barabasi_albert_graph(n, 4, 11);
-  const auto perm = gwot::random_permutation(n, 12);
-  const Sp H = gwot::permute_graph(G, perm);
+  const PermutedPair P = permuted_ba(n, 11);
+  const Sp &G = P.G, &H = P.H;
+  const std::vector<Index>& perm = P.perm;
   gwot::AnchorMatchingOptions o;
   o.refinement_sweeps = 0;
   const auto raw = gwot::match_large_graphs(G, H, o);
@@ -185,14 +199,15 @@ TEST_CASE("match_large_graphs: 5 % and 20 % noise edges") {
     CHECK(nc >= nc_raw);
     // Noise only adds edges to H, so the true correspondence keeps every edge of G.
     CHECK(r.edge_correctness >= 0.99);
+    CHECK(raw.edge_correctness == doctest::Approx(gwot::edge_correctness(G, H, raw.correspondence)).epsilon(1e-15));
   }
 }
 
 TEST_CASE("match_large_graphs: graphs of unequal sizes") {
   const Index n = 1500, m = 1400;
-  const Sp G = gwot::barabasi_albert_graph(n, 4, 31);
-  const auto perm = gwot::random_permutation(n, 32);
-  const Sp H = gwot::permute_graph(G, perm);
+  const PermutedPair P = permuted_ba(n, 31);
+  const Sp &G = P.G, &H = P.H;
+  const std::vector<Index>& perm = P.perm;
   // G1 smaller than G2: every node of G1 matched, to distinct nodes of G2.
   const Sp Gs = leading_subgraph(G, m);
   const auto small = gwot::match_large_graphs(Gs, H);
@@ -234,9 +249,9 @@ TEST_CASE("match_large_graphs: homogeneous degrees make the anchors unidentifiab
 
 TEST_CASE("match_graphs: the scheme follows the size, and the dense-only options are refused") {
   const Index n = 600;
-  const Sp G = gwot::barabasi_albert_graph(n, 4, 51);
-  const auto perm = gwot::random_permutation(n, 52);
-  const Sp H = gwot::permute_graph(G, perm);
+  const PermutedPair P = permuted_ba(n, 51);
+  const Sp &G = P.G, &H = P.H;
+  const std::vector<Index>& perm = P.perm;
   gwot::GraphMatchingOptions o;
   o.dense_max_nodes = 599;  // the graphs are above it: Auto picks Anchors
   o.num_threads = 1;

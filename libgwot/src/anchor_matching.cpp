@@ -18,7 +18,6 @@
 #include "gwot/assignment.hpp"
 #include "gwot/graph_matching.hpp"
 #include "gwot/graph_structure.hpp"
-#include "gwot/matching_metrics.hpp"
 #include "hop_profiles.hpp"
 #include "option_rules.hpp"
 #include "validate.hpp"
@@ -267,7 +266,19 @@ AnchorMatchingResult match_large_graphs(const SparseMatrix<double>& G1in, const 
   if (options.refinement_sweeps > 0 && n1 == n2)
     res.refinement_swaps = refine_correspondence(G1, G2, res.correspondence, options.refinement_sweeps);
   res.seconds_refinement = since(tp);
-  res.edge_correctness = g1.adj.empty() ? 0.0 : edge_correctness(G1, G2, res.correspondence);
+  // gwot::edge_correctness, on the neighbour lists already built (it would build them again).
+  {
+    long long edges = 0, kept = 0;
+    for (Index u = 0; u < n1; ++u)
+      for (Index e = g1.start[std::size_t(u)]; e < g1.start[std::size_t(u + 1)]; ++e) {
+        const Index v = g1.adj[std::size_t(e)];
+        if (v <= u) continue;
+        ++edges;
+        const Index cu = res.correspondence[std::size_t(u)], cv = res.correspondence[std::size_t(v)];
+        kept += cu >= 0 && cv >= 0 && g2.adjacent(cu, cv) ? 1 : 0;
+      }
+    res.edge_correctness = edges > 0 ? double(kept) / double(edges) : 0.0;
+  }
   res.seconds = since(t0);
 
   char buf[512];
