@@ -34,5 +34,6 @@ if(GWOT_FUZZ)
                         "libclang-rt-14-dev, libomp-14-dev), e.g. the asan preset")
   endif()
   # Coverage instrumentation for the fuzzer in every object; only the fuzz targets link its main.
-  target_compile_options(gwot_build_flags INTERFACE -fsanitize=fuzzer-no-link)
+  target_compile_options(gwot_build_flags INTERFACE -fsanitize=fuzzer-no-link
+    "-fsanitize-coverage-ignorelist=${CMAKE_CURRENT_LIST_DIR}/fuzz-coverage-ignorelist.txt")
 endif()

@@ -451,19 +451,28 @@ std::vector<ConfigKey> build_registry() {
   return k;
 }
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
+// Levenshtein distance of a and b if it is at most `limit`, else limit + 1: only distances
+// within the suggestion's tolerance matter, and the bound lets a name far longer or shorter
+// than a key skip the table (a long unknown key against every key was most of the
+// configuration fuzz target's time, docs/reliability.md).
+std::size_t edit_distance_within(std::string_view a, std::string_view b, std::size_t limit) {
+  const std::size_t gap = a.size() > b.size() ? a.size() - b.size() : b.size() - a.size();
+  if (gap > limit) return limit + 1;
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i) {
     std::size_t diagonal = row[0];
     row[0] = i;
+    std::size_t smallest = row[0];
     for (std::size_t j = 1; j <= b.size(); ++j) {
       const std::size_t above = row[j];
       row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0u : 1u)});
       diagonal = above;
+      smallest = std::min(smallest, row[j]);
     }
+    if (smallest > limit) return limit + 1;  // every later row is at least this
   }
-  return row[b.size()];
+  return std::min(row[b.size()], limit + 1);
 }
 
 std::string section_of(std::string_view name) {
@@ -507,14 +516,16 @@ std::string unknown_key_message(std::string_view name) {
   if (!in_section.empty())
     return std::string(1, '\'').append(name).append("' is a section, not a key; its keys: ") + join(in_section, ", ");
 
-  // Suggest the nearest key; a name without a section is also compared with each key's last
-  // part, so "lr" suggests "qmix.lr".
+  // Suggest the nearest key within the tolerance; a name without a section is also compared
+  // with each key's last part, so "lr" suggests "qmix.lr".
+  const std::size_t tolerance = std::clamp<std::size_t>(name.size() / 3, 1, 3);
   const bool has_section = name.find('.') != std::string_view::npos;
-  std::size_t best = std::numeric_limits<std::size_t>::max();
+  std::size_t best = tolerance + 1;
   const std::string* suggestion = nullptr;
   for (const std::string& n : names) {
-    std::size_t d = edit_distance(name, n);
-    if (!has_section) d = std::min(d, edit_distance(name, std::string_view(n).substr(n.find('.') + 1)));
+    std::size_t d = edit_distance_within(name, n, tolerance);
+    if (!has_section)
+      d = std::min(d, edit_distance_within(name, std::string_view(n).substr(n.find('.') + 1), tolerance));
     if (d < best) {
       best = d;
       suggestion = &n;
@@ -526,13 +537,12 @@ std::string unknown_key_message(std::string_view name) {
     if (sections.empty() || sections.back() != section_of(n)) sections.push_back(section_of(n));
   if (!has_section)
     for (const std::string& section : sections)
-      if (const std::size_t d = edit_distance(name, section); d < best) {
+      if (const std::size_t d = edit_distance_within(name, section, tolerance); d < best) {
         best = d;
         suggestion = &section;
       }
-  const std::size_t tolerance = std::clamp<std::size_t>(name.size() / 3, 1, 3);
   std::string message = "unknown key '" + std::string(name) + "'";
-  if (suggestion && best <= tolerance) message += "; did you mean '" + *suggestion + "'?";
+  if (suggestion) message += "; did you mean '" + *suggestion + "'?";
   return message + " valid keys: " + join(names, ", ");
 }
 

@@ -5,6 +5,9 @@
 // loads, with exactly the bytes on disk and the newer damaged one named as skipped, or
 // std::runtime_error names every checkpoint; nothing on disk is changed. A blob that does not
 // fit the parameters is refused with std::runtime_error.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <map>
 #include <sstream>
 #include <string>
@@ -17,15 +20,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Every regular file below `dir` by its path relative to it, with its bytes. Read with plain
+// POSIX calls and named by cutting the prefix: std::filesystem::relative (two canonical paths
+// per file) and an ifstream per file were over half of the target's time.
 std::map<std::string, std::string> listing(const fs::path& dir) {
   std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) {
-      std::ifstream in(e.path(), std::ios::binary);
-      std::ostringstream s;
-      s << in.rdbuf();
-      files[fs::relative(e.path(), dir).string()] = s.str();
-    }
+  const std::size_t prefix = dir.native().size() + 1;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    std::string bytes;
+    const int fd = ::open(e.path().c_str(), O_RDONLY);
+    spd_fuzz::require(fd >= 0, "cannot open " + e.path().string());
+    char buf[4096];
+    for (ssize_t got; (got = ::read(fd, buf, sizeof buf)) > 0;) bytes.append(buf, std::size_t(got));
+    ::close(fd);
+    files[e.path().native().substr(prefix)] = std::move(bytes);
+  }
   return files;
 }
 
@@ -52,17 +62,20 @@ void read_blob(const std::string& bytes) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto parts = spd_fuzz::split_parts(data, size, 6);
   const fs::path dir = spd_fuzz::scratch_dir() / "checkpoints";
-  std::error_code ec;
-  fs::remove_all(dir, ec);
-  fs::create_directories(dir / "step_2");
-  fs::create_directories(dir / "step_1");
-  spd_fuzz::write_file(dir / "latest", parts[0]);
-  spd_fuzz::write_file(dir / "step_2" / "MANIFEST", parts[1]);
-  spd_fuzz::write_file(dir / "step_2" / "a.bin", parts[2]);
-  spd_fuzz::write_file(dir / "step_2" / "b.bin", parts[3]);
-  spd_fuzz::write_file(dir / "step_1" / "MANIFEST", parts[4]);
-  spd_fuzz::write_file(dir / "step_1" / "a.bin", parts[5]);
-  const auto before = listing(dir);
+  // The directories once; each input rewrites all six files, and the check below that nothing
+  // else appeared or changed keeps the inputs independent.
+  static const bool made = [&] {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    fs::create_directories(dir / "step_2");
+    fs::create_directories(dir / "step_1");
+    return true;
+  }();
+  (void)made;
+  const std::map<std::string, std::string> before = {
+      {"latest", parts[0]},          {"step_2/MANIFEST", parts[1]}, {"step_2/a.bin", parts[2]},
+      {"step_2/b.bin", parts[3]},    {"step_1/MANIFEST", parts[4]}, {"step_1/a.bin", parts[5]}};
+  for (const auto& [name, bytes] : before) spd_fuzz::write_file(dir / name, bytes);
 
   const spd::cli::CheckpointStore store(dir, 2);
   for (const long long step : store.steps()) spd_fuzz::require(step == 1 || step == 2, "steps() invented a step");

@@ -5,6 +5,7 @@
 // aborts, which libFuzzer (or the corpus replay of the CI build) records as a failure.
 #pragma once
 
+#include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -13,7 +14,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -81,9 +81,16 @@ inline const std::filesystem::path& scratch_dir() {
 }
 
 inline void write_file(const std::filesystem::path& path, std::string_view bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), std::streamsize(bytes.size()));
-  if (!out) fail("cannot write " + path.string());
+  // POSIX calls rather than an ofstream: the stream's buffer (allocated and filled by ASan on
+  // each open) cost more than the write.
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) fail("cannot write " + path.string());
+  for (std::size_t at = 0; at < bytes.size();) {
+    const ssize_t put = ::write(fd, bytes.data() + at, bytes.size() - at);
+    if (put <= 0) fail("cannot write " + path.string());
+    at += std::size_t(put);
+  }
+  ::close(fd);
 }
 
 }  // namespace spd_fuzz
