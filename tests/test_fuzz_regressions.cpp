@@ -102,3 +102,33 @@ TEST_CASE("fuzz regression: entropic GW on failed projections is a numerical fai
   CHECK(l.status == gwot::Status::Converged);
   CHECK(std::abs(l.plan.sum() - 1.0) < 1e-6);
 }
+
+TEST_CASE("fuzz regression: Sinkhorn's L2 marginal error does not underflow for tiny weights") {
+  // Weights of 4.9e-324 (the smallest denormal): u = a / (K v) underflows to 0, and the squared
+  // column errors did too, so an all-zero plan was reported converged with error 0.
+  const double d = std::numeric_limits<double>::denorm_min();
+  const Vector<double> w = Vector<double>::Constant(3, d);
+  Matrix<double> M = Matrix<double>::Constant(3, 3, d);
+  M(2, 2) = 1e-300;
+  gwot::SinkhornOptions o;
+  o.method = gwot::SinkhornMethod::Kernel;
+  o.norm = gwot::MarginalNorm::L2;
+  const auto r = gwot::sinkhorn(w, w, M, 1e-300, o);
+  CHECK(r.status == gwot::Status::NumericalFailure);
+  CHECK(contains(r.message, "misses the row marginals"));
+  CHECK(r.marginal_error > 0);
+
+  // Where the plan is representable, the L2 error scales with the weights: the same problem at
+  // masses 1 and 1e-170 (squares of 1e-341) reports errors 1e-170 apart, to rounding.
+  const Matrix<double> C = sq_distances(gaussian_points(4, 2, 3), gaussian_points(5, 2, 4));
+  const Vector<double> a = Vector<double>::Constant(4, 0.25), b = Vector<double>::Constant(5, 0.2);
+  o.max_iter = 3;  // stopped early, so the error is not 0
+  o.method = gwot::SinkhornMethod::Log;
+  const auto unit = gwot::sinkhorn(a, b, C, 0.5, o);
+  const auto tiny = gwot::sinkhorn(Vector<double>(a * 1e-170), Vector<double>(b * 1e-170), C, 0.5, o);
+  REQUIRE(unit.marginal_error > 1e-6);
+  CHECK(tiny.marginal_error == doctest::Approx(unit.marginal_error * 1e-170).epsilon(1e-9));
+  // And above 1e154 the squares overflowed: the same at masses 1e160.
+  const auto huge = gwot::sinkhorn(Vector<double>(a * 1e160), Vector<double>(b * 1e160), C, 0.5, o);
+  CHECK(huge.marginal_error == doctest::Approx(unit.marginal_error * 1e160).epsilon(1e-9));
+}

@@ -375,7 +375,7 @@ SinkhornResult<S> sinkhorn_unchecked(const S* a, const S* b, double sa, MatrixCR
     if (col_err > res.marginal_error || !std::isfinite(col_err)) res.marginal_error = col_err;
     std::string why;
     if (!sum.rows.allFinite()) why = "the plan formed from the potentials has non-finite entries";
-    else if (!(row_err <= 1e-3 * sa))
+    else if (!(row_err / sa <= 1e-3))  // a ratio: 1e-3 * sa underflows for tiny masses
       why = "the plan formed from the potentials misses the row marginals (error " + std::to_string(row_err) + ")";
     else if (res.status == Status::Converged &&
              !(col_err <= opt.tol * (1 + 1e-6) + 64 * double(std::numeric_limits<S>::epsilon()) * sa))

@@ -5,6 +5,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -62,12 +63,26 @@ double marginal_error(const X& x, const B& b, MarginalNorm norm) {
     case MarginalNorm::L1:
       for (Index j = 0; j < m; ++j) e += std::abs(double(x[j]) - double(b[j]));
       return e;
-    case MarginalNorm::L2:
+    case MarginalNorm::L2: {
+      double largest = 0;
       for (Index j = 0; j < m; ++j) {
         const double d = double(x[j]) - double(b[j]);
         e += d * d;
+        largest = std::max(largest, std::abs(d));
+      }
+      // The squares of differences below 1e-154 underflow (weights of 1e-323 made every
+      // error 0, so a zero plan "converged": found by fuzzing, docs/reliability.md) and those
+      // above 1e154 overflow; then the norm is taken of the differences scaled by the largest.
+      if ((e < std::numeric_limits<double>::min() || !std::isfinite(e)) && largest > 0 && std::isfinite(largest)) {
+        e = 0;
+        for (Index j = 0; j < m; ++j) {
+          const double d = (double(x[j]) - double(b[j])) / largest;
+          e += d * d;
+        }
+        return largest * std::sqrt(e);
       }
       return std::sqrt(e);
+    }
     case MarginalNorm::Linf:
       for (Index j = 0; j < m; ++j) e = std::max(e, std::abs(double(x[j]) - double(b[j])));
       return e;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <type_traits>
@@ -162,8 +163,17 @@ double to_double(const std::string& key, const RawValue& v) {
 }
 
 std::string to_text(const std::string& key, const RawValue& v) {
-  if (v.kind == RawValue::Kind::Text || v.kind == RawValue::Kind::String) return v.text;
-  expected(key, "a string", v);
+  if (v.kind != RawValue::Kind::Text && v.kind != RawValue::Kind::String) expected(key, "a string", v);
+  // A run stores its configuration as TOML (config.toml, read back by --resume), which holds
+  // UTF-8 only: a value that is not would make the run unresumable (found by fuzzing,
+  // docs/reliability.md).
+  if (const std::size_t at = invalid_utf8_at(v.text); at != std::string_view::npos) {
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(static_cast<unsigned char>(v.text[at])));
+    throw UsageError(key + ": expected UTF-8 text, but byte " + std::to_string(at + 1) + " (" + hex +
+                     ") is not; the run's configuration is stored as TOML, which holds UTF-8 only");
+  }
+  return v.text;
 }
 
 std::string join(const std::vector<std::string>& words, std::string_view sep) {

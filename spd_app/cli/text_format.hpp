@@ -1,5 +1,6 @@
 #pragma once
 // Text forms shared by the configuration dump, the metrics files and the plots.
+#include <cstddef>
 #include <string>
 #include <string_view>
 
@@ -15,5 +16,9 @@ std::string format_significant(double value);
 std::string toml_quote(std::string_view text);
 // A JSON string literal (same escapes as TOML's basic strings; they coincide).
 std::string json_quote(std::string_view text);
+// The offset of the first byte where `text` stops being UTF-8 (RFC 3629: no overlong forms,
+// surrogates or code points above U+10FFFF), or std::string_view::npos when all of it is.
+// TOML, the stored configuration, holds UTF-8 text only.
+std::size_t invalid_utf8_at(std::string_view text);
 
 }  // namespace spd::cli

@@ -18,6 +18,7 @@
 
 #include "temp_dir.hpp"
 #include "cli/config.hpp"
+#include "cli/text_format.hpp"
 #include "url/spd_reward.hpp"
 
 namespace fs = std::filesystem;
@@ -286,6 +287,36 @@ TEST_CASE("cli: unknown keys and malformed overrides") {
   CHECK(starts_with(override_error("qmix=3"), "'qmix' is a section, not a key; its keys: qmix.rnn_hidden_dim,"));
   CHECK(override_error("qmix.lr") == "expected key=value, got 'qmix.lr' (see spd_app config --list)");
   CHECK(override_error("=3") == "expected key=value, got '=3' (no key)");
+}
+
+TEST_CASE("cli: suggestions for unknown keys stay within their tolerance") {
+  // Tolerance min(3, max(1, length / 3)) edits: three edits of a long key suggest it, four do not.
+  CHECK(starts_with(override_error("finetune.select_epsilon_annealXtimeXX=1"),
+                    "unknown key 'finetune.select_epsilon_annealXtimeXX'; did you mean 'finetune.select_epsilon_anneal_time'?"));
+  CHECK(starts_with(override_error("finetune.select_epsilon_annealXtimeXXX=1"),
+                    "unknown key 'finetune.select_epsilon_annealXtimeXXX' valid keys:"));
+  // A key far longer than any (what fuzzing tried most): the list, no suggestion.
+  CHECK(starts_with(override_error(std::string(500, 'q') + "=1"), "unknown key 'qqqq"));
+  CHECK(override_error(std::string(500, 'q') + "=1").find("did you mean") == std::string::npos);
+}
+
+TEST_CASE("cli: string values must be UTF-8 (the stored config.toml holds nothing else)") {
+  CHECK(invalid_utf8_at("plain ascii") == std::string_view::npos);
+  CHECK(invalid_utf8_at("caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80") == std::string_view::npos);  // é, €, an emoji
+  CHECK(invalid_utf8_at("ab\xC6") == 2);              // a lead byte cut off (the fuzzer's input)
+  CHECK(invalid_utf8_at("\x80") == 0);                // a continuation byte alone
+  CHECK(invalid_utf8_at("x\xC0\x80") == 1);          // an overlong NUL
+  CHECK(invalid_utf8_at("\xE0\x80\x80") == 0);      // an overlong three-byte form
+  CHECK(invalid_utf8_at("\xED\xA0\x80") == 0);      // a surrogate (U+D800)
+  CHECK(invalid_utf8_at("\xF4\x90\x80\x80") == 0); // beyond U+10FFFF
+  CHECK(invalid_utf8_at("\xF0\x9F\x98") == 0);      // four bytes announced, three given
+  CHECK(invalid_utf8_at("\xE2\x28\xA1") == 0);      // a bad continuation
+
+  // fuzz_app_config/regression_override_not_utf8: accepted before, then config.toml did not read back.
+  CHECK(override_error("finetune.from=run.se^e=-\xC6") ==
+        "finetune.from: expected UTF-8 text, but byte 11 (0xC6) is not; the run's configuration is stored as TOML, "
+        "which holds UTF-8 only");
+  CHECK(with_overrides({"run.name=caf\xC3\xA9"}).run.name == "caf\xC3\xA9");
 }
 
 TEST_CASE("cli: config file errors name the file and the problem") {

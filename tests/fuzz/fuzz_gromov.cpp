@@ -20,14 +20,9 @@ using gwot::Index;
 using Mat = gwot::Matrix<double>;
 using Vec = gwot::Vector<double>;
 
-// GWOT_FUZZ_TRACE set: each solve's summary on stderr, to see where a slow input spends its time.
-bool tracing() {
-  static const bool on = std::getenv("GWOT_FUZZ_TRACE") != nullptr;
-  return on;
-}
 template <class Result>
 void trace(const Result& r) {
-  if (tracing())
+  if (gwot_fuzz::tracing())
     std::fprintf(stderr, "[trace] %s; inner iterations %lld\n", r.message.c_str(),
                  static_cast<long long>(r.inner_iterations));
 }

@@ -103,4 +103,11 @@ double marginal_gap(const gwot::Matrix<S>& T, const gwot::Vector<S>& a, const gw
          (T.colwise().sum().transpose() - b).template cast<double>().cwiseAbs().sum();
 }
 
+/// GWOT_FUZZ_TRACE set in the environment: the targets print each solve's summary on stderr,
+/// to see where a slow input spends its time (docs/reliability.md).
+inline bool tracing() {
+  static const bool on = std::getenv("GWOT_FUZZ_TRACE") != nullptr;
+  return on;
+}
+
 }  // namespace gwot_fuzz

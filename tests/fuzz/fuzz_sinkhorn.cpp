@@ -27,6 +27,9 @@ void run(FuzzedDataProvider& in) {
   };
   try {
     const auto r = gwot::sinkhorn(a, b, M, reg, o);
+    if (gwot_fuzz::tracing())
+      std::fprintf(stderr, "[trace] %s; %d x %d, max_iter %d, check_every %d\n", r.message.c_str(), int(n), int(m),
+                   o.max_iter, o.check_every);
     if (r.status == gwot::Status::NumericalFailure) return;
     gwot_fuzz::require(r.plan.rows() == n && r.plan.cols() == m, "sinkhorn: plan of the wrong shape");
     gwot_fuzz::require(r.plan.allFinite() && (r.plan.array() >= 0).all(), "sinkhorn: non-finite or negative plan without a failure status");
@@ -49,7 +52,8 @@ void run(FuzzedDataProvider& in) {
         std::fprintf(stderr, "plan =\n%s\nreported error %.17g measured %.17g\n", gwot_fuzz::show(r.plan).c_str(), r.marginal_error, col);
       });
       const double row_l1 = (r.plan.rowwise().sum() - av).template cast<double>().cwiseAbs().sum();
-      gwot_fuzz::require(row_l1 <= 1e-3 * mass * double(n), "sinkhorn: converged with row marginals off", dump);
+      // A ratio: 1e-3 * mass underflows for masses near the smallest denormal (regression_denormal_weights_zero_plan).
+      gwot_fuzz::require(row_l1 / mass <= 1e-3 * double(n), "sinkhorn: converged with row marginals off", dump);
       // <T, M> of masses and costs beyond 1e150 may overflow: then inf is the answer.
       const bool moderate = (M.array().abs() <= S(1e150)).all() && (av.array().abs() <= S(1e150)).all();
       gwot_fuzz::require(std::isfinite(r.transport_cost) || !moderate, "sinkhorn: converged with a non-finite cost", [&] {
