@@ -48,6 +48,15 @@ std::vector<T> read_vector(std::istream& in, const char* what, std::uint64_t max
   return v;
 }
 
+// A record count that cannot exceed `max` (e.g. the bytes left over the smallest record), so a
+// damaged count is an error naming it, not a huge allocation.
+inline std::uint64_t read_count(std::istream& in, const char* what, std::uint64_t max) {
+  nn::detail::BinaryReader r = reader(in);
+  const auto n = r.number<std::uint64_t>(what);
+  if (n > max) r.fail(std::string("implausible ") + what + " " + std::to_string(n) + " (at most " + std::to_string(max) + ")");
+  return n;
+}
+
 inline void write_string(std::ostream& out, const std::string& s) {
   write<std::uint64_t>(out, s.size());
   nn::detail::BinaryWriter(out).bytes(s.data(), s.size());

@@ -31,7 +31,8 @@ std::string encode_episodes(const std::vector<FinetuneEpisode>& episodes) {
 std::vector<FinetuneEpisode> decode_episodes(const std::string& bytes) {
   std::istringstream in(bytes);
   bin::expect_tag(in, "spd.finetune_episodes.v1");
-  std::vector<FinetuneEpisode> out(bin::read<std::uint64_t>(in, "the episode count"));
+  // Each record holds at least 53 bytes (two int32, a float, the flags, five doubles).
+  std::vector<FinetuneEpisode> out(bin::read_count(in, "the episode count", bytes.size() / 53));
   for (FinetuneEpisode& e : out) {
     e.candidate = bin::read<std::int32_t>(in, "the candidate");
     e.steps = bin::read<std::int32_t>(in, "the steps");
@@ -57,7 +58,7 @@ std::string encode_tests(const std::vector<CandidateTest>& tests) {
 std::vector<CandidateTest> decode_tests(const std::string& bytes) {
   std::istringstream in(bytes);
   bin::expect_tag(in, "spd.candidate_tests.v1");
-  std::vector<CandidateTest> out(bin::read<std::uint64_t>(in, "the test count"));
+  std::vector<CandidateTest> out(bin::read_count(in, "the test count", bytes.size() / 32));  // 2 int32, 3 doubles
   for (CandidateTest& t : out) {
     t.candidate = bin::read<std::int32_t>(in, "the candidate");
     t.episodes = bin::read<std::int32_t>(in, "the episodes");
