@@ -10,6 +10,7 @@
 #include "gwot/emd.hpp"
 #include "gwot/error.hpp"
 #include "gwot/gromov.hpp"
+#include "gwot/semirelaxed_gromov.hpp"
 #include "gwot/sinkhorn.hpp"
 #include "test_util.hpp"
 
@@ -131,4 +132,27 @@ TEST_CASE("fuzz regression: Sinkhorn's L2 marginal error does not underflow for 
   // And above 1e154 the squares overflowed: the same at masses 1e160.
   const auto huge = gwot::sinkhorn(Vector<double>(a * 1e160), Vector<double>(b * 1e160), C, 0.5, o);
   CHECK(huge.marginal_error == doctest::Approx(unit.marginal_error * 1e160).epsilon(1e-9));
+}
+
+TEST_CASE("fuzz regression: semi-relaxed GW checks a start's rows against the mass, and fails on an overflowing objective") {
+  const Matrix<double> C1 = sq_distances(gaussian_points(5, 2, 5), gaussian_points(5, 2, 5));
+  const Matrix<double> C2 = Matrix<double>::Zero(1, 1);
+  // Weights of 1e-300 and a start whose rows are 0: accepted before (an absolute 1e-6), and the
+  // plan kept the empty rows.
+  const Vector<double> tiny = Vector<double>::Constant(5, 1e-300);
+  CHECK_THROWS_WITH_AS(gwot::semirelaxed_gromov_wasserstein(C1, C2, tiny, {}, Matrix<double>::Zero(5, 1)),
+                       doctest::Contains("tolerance 1e-6 of the total mass"), gwot::invalid_argument);
+  const auto ok = gwot::semirelaxed_gromov_wasserstein(C1, C2, tiny, {}, Matrix<double>(tiny));
+  CHECK((ok.plan.col(0) - tiny).cwiseAbs().maxCoeff() <= 1e-315);
+  // A weight of DBL_MAX: p^T C1^2 p overflows and the objective is inf - inf; a NaN gap ended
+  // the loop as "converged".
+  Vector<double> huge = tiny;
+  huge[4] = std::numeric_limits<double>::max();
+  const auto r = gwot::semirelaxed_gromov_wasserstein(C1, C2, huge);
+  CHECK(r.status == gwot::Status::NumericalFailure);
+  CHECK(contains(r.message, "the objective is not finite"));
+  // partition_graph refuses weights whose squares overflow, by name.
+  Matrix<double> A = Matrix<double>::Ones(4, 4);
+  A(0, 1) = 1e200;
+  CHECK_THROWS_WITH_AS(gwot::partition_graph(A.sparseView(), 2), doctest::Contains("at most 1e150"), gwot::invalid_argument);
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <random>
 #include <string>
@@ -126,10 +127,16 @@ SemiRelaxedGromovResult solve(const C1Type& C1, MatrixCRef<double> C2, VectorCRe
       detail::throw_invalid_arg(kFn, "G0", "is " + std::to_string(G0.rows()) + " x " + std::to_string(G0.cols()) +
                                                ", expected " + std::to_string(n) + " x " + std::to_string(m));
     detail::require_nonnegative_finite(kFn, "G0", G0);
+    // Relative to the total mass: an absolute 1e-6 (as before) let rows of 0 pass for weights
+    // of 1e-300, and the plan kept them (found by fuzz_semirelaxed, docs/reliability.md).
+    const double mass = p.sum();
     for (Index i = 0; i < n; ++i)
-      if (std::abs(G0.row(i).sum() - p(i)) > 1e-6 * std::max(1.0, p(i)))
-        detail::throw_invalid_arg(kFn, "G0", "row " + std::to_string(i) + " sums to " + std::to_string(G0.row(i).sum()) +
-                                                 ", not p_i = " + std::to_string(p(i)));
+      if (!(std::abs(G0.row(i).sum() - p(i)) <= 1e-6 * mass)) {
+        char sums[80];
+        std::snprintf(sums, sizeof sums, "%.17g, not p_i = %.17g", G0.row(i).sum(), p(i));
+        detail::throw_invalid_arg(kFn, "G0", "row " + std::to_string(i) + " sums to " + sums +
+                                                 " (tolerance 1e-6 of the total mass)");
+      }
     T = G0;
   }
 
@@ -145,9 +152,21 @@ SemiRelaxedGromovResult solve(const C1Type& C1, MatrixCRef<double> C2, VectorCRe
 
   SemiRelaxedGromovResult r;
   double value = objective();
+  // Weights or structures whose squares overflow make p^T C1^2 p or q^T C2^2 q infinite, and
+  // the objective inf - inf: a NaN gap ended the loop as "stationary" (found by
+  // fuzz_semirelaxed, docs/reliability.md). A non-finite objective is a numerical failure.
+  std::string failure;
+  const auto failed = [&](double v) {
+    if (std::isfinite(v)) return false;
+    r.status = Status::NumericalFailure;
+    failure = "the objective is not finite (" + std::to_string(v) +
+                "): the squares of the structures, weighted by p and q, overflow; rescale C1, C2 or p";
+    return true;
+  };
   Matrix<double> G(n, m), X(n, m), BD, BDt, C1X(n, m), C1tX(n, m);
   std::vector<Index> vertex(static_cast<std::size_t>(n));
-  for (r.iterations = 0; r.iterations < o.max_iter;) {
+  failed(value);
+  for (r.iterations = 0; r.iterations < o.max_iter && failure.empty();) {
     G = -2.0 * (symmetric ? Matrix<double>(2.0 * B) : Matrix<double>(B + Bt));
     G.rowwise() += (C2sym * q).transpose();
     X.setZero();
@@ -161,6 +180,7 @@ SemiRelaxedGromovResult solve(const C1Type& C1, MatrixCRef<double> C2, VectorCRe
     }
     r.frank_wolfe_gap = dot(G, T) - at_vertex;
     ++r.iterations;
+    if (failed(r.frank_wolfe_gap)) break;
     if (!(r.frank_wolfe_gap > 0)) {  // no descent direction: stationary
       // X minimises <G, .> over the feasible set, T is in it, so the gap is >= 0 in exact
       // arithmetic; a value a few ulps below 0 is rounding (-5.6e-17 seen under clang with
@@ -184,16 +204,27 @@ SemiRelaxedGromovResult solve(const C1Type& C1, MatrixCRef<double> C2, VectorCRe
     if (o.record_history) r.history.push_back(next);
     const double change = std::abs(next - value);
     value = next;
+    if (failed(value)) break;
     if (change <= o.tol_abs || change <= o.tol_rel * std::abs(value)) {
       r.status = Status::Converged;
       break;
     }
+  }
+  // The value from the final plan afresh: q and B were updated along the line searches, whose
+  // rounding follows every entry the path touched (a C2 entry of 5e11 on a column that ended
+  // empty left 6e-7 relative error in fuzz_semirelaxed); one product costs an iteration.
+  if (r.iterations > 0 && failure.empty()) {
+    q = T.colwise().sum().transpose();
+    B = times_small(Matrix<double>(C1 * T), C2.transpose());
+    value = objective();
+    failed(value);
   }
   r.plan = std::move(T);
   r.q = std::move(q);
   r.value = value;
   r.message = std::string(kFn) + ": " + std::string(to_string(r.status)) + " after " + std::to_string(r.iterations) +
               " iterations, srGW " + std::to_string(r.value) + ", Frank-Wolfe gap " + std::to_string(r.frank_wolfe_gap);
+  if (!failure.empty()) r.message += "; " + failure;
   return r;
 }
 
@@ -217,6 +248,12 @@ GraphPartition partition_graph(const SparseMatrix<double>& A_in, Index K, const 
   if (A_in.rows() != A_in.cols()) detail::throw_invalid_arg(fn, "A", "is not square");
   if (A_in.rows() == 0) detail::throw_invalid_arg(fn, "A", "is empty");
   if (K < 1) detail::throw_invalid_arg(fn, "K", "must be >= 1");
+  // srGW squares the weights (p^T A^2 p): beyond 1e150 that overflows and every start fails.
+  for (Index j = 0; j < A_in.outerSize(); ++j)
+    for (SparseMatrix<double>::InnerIterator it(A_in, j); it; ++it)
+      if (!(std::abs(it.value()) <= 1e150))
+        detail::throw_invalid_arg(fn, "A", "has an entry of " + std::to_string(it.value()) +
+                                               " (at most 1e150 in magnitude: srGW squares the weights)");
   SparseMatrix<double> A = A_in;
   if (options.symmetrize) {
     const SparseMatrix<double> At = A_in.transpose();

@@ -13,6 +13,8 @@ set(GWOT_FUZZ_TARGETS
   fuzz_assignment:15000
   fuzz_gromov:2500
   fuzz_batched:10000
+  fuzz_unbalanced:10000
+  fuzz_semirelaxed:5000
 )
 foreach(entry IN LISTS GWOT_FUZZ_TARGETS)
   string(REPLACE ":" ";" parts "${entry}")

@@ -50,7 +50,7 @@ struct SemiRelaxedGromovOptions {
 
 /// What semirelaxed_gromov_wasserstein returns.
 struct SemiRelaxedGromovResult {
-  Status status = Status::MaxIterations;  ///< Converged or MaxIterations
+  Status status = Status::MaxIterations;  ///< Converged, MaxIterations, or NumericalFailure (the objective overflowed: message says so)
   int iterations = 0;                     ///< conditional-gradient iterations run
   Matrix<double> plan;                    ///< T (n x m), rows summing to p
   Vector<double> q;                       ///< T^T 1, the second space's fitted weights
@@ -64,7 +64,7 @@ struct SemiRelaxedGromovResult {
 };
 
 /// srGW with a dense C1. Empty p means uniform; G0 empty means p (1/m) 1^T (POT's start),
-/// otherwise G0 must be non-negative with rows summing to p (relative tolerance 1e-6).
+/// otherwise G0 must be non-negative with rows summing to p (to 1e-6 of the total mass).
 /// Throws gwot::invalid_argument for non-square or non-finite structures, a bad p or G0.
 SemiRelaxedGromovResult semirelaxed_gromov_wasserstein(MatrixCRef<double> C1, MatrixCRef<double> C2,
                                                        VectorCRef<double> p = Vector<double>(),
@@ -100,8 +100,8 @@ struct GraphPartition {
 };
 
 /// Partitions a graph into at most K parts by srGW against the K x K identity, uniform node
-/// weights; node i goes to argmax_j T_ij. Throws gwot::invalid_argument for a non-square A or
-/// K < 1.
+/// weights; node i goes to argmax_j T_ij. Throws gwot::invalid_argument for a non-square A,
+/// K < 1, or an entry of A that is not finite or beyond 1e150 in magnitude.
 GraphPartition partition_graph(const SparseMatrix<double>& A, Index K, const GraphPartitionOptions& options = {});
 
 /// Normalised mutual information of two labellings of the same nodes, arithmetic-mean
