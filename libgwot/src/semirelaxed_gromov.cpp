@@ -137,7 +137,14 @@ SemiRelaxedGromovResult solve(const C1Type& C1, MatrixCRef<double> C2, VectorCRe
         detail::throw_invalid_arg(kFn, "G0", "row " + std::to_string(i) + " sums to " + sums +
                                                  " (tolerance 1e-6 of the total mass)");
       }
+    // Rows within the tolerance, rescaled to p exactly: the plan stays feasible (it is a
+    // convex combination of T and vertices whose rows are p), so its rows are p to rounding.
     T = G0;
+    for (Index i = 0; i < n; ++i) {
+      const double s = T.row(i).sum();
+      if (s > 0) T.row(i) *= p(i) / s;
+      else T.row(i).setConstant(p(i) / double(m));
+    }
   }
 
   const Matrix<double> C2sq = C2.array().square().matrix();

@@ -15,6 +15,7 @@ set(GWOT_FUZZ_TARGETS
   fuzz_batched:10000
   fuzz_unbalanced:10000
   fuzz_semirelaxed:5000
+  fuzz_graph_matching:3000
 )
 foreach(entry IN LISTS GWOT_FUZZ_TARGETS)
   string(REPLACE ":" ";" parts "${entry}")

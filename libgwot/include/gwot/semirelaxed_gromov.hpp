@@ -64,7 +64,8 @@ struct SemiRelaxedGromovResult {
 };
 
 /// srGW with a dense C1. Empty p means uniform; G0 empty means p (1/m) 1^T (POT's start),
-/// otherwise G0 must be non-negative with rows summing to p (to 1e-6 of the total mass).
+/// otherwise G0 must be non-negative with rows summing to p (to 1e-6 of the total mass; they
+/// are then rescaled to p exactly, so the plan's rows are p to rounding).
 /// Throws gwot::invalid_argument for non-square or non-finite structures, a bad p or G0.
 SemiRelaxedGromovResult semirelaxed_gromov_wasserstein(MatrixCRef<double> C1, MatrixCRef<double> C2,
                                                        VectorCRef<double> p = Vector<double>(),
