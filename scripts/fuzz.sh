@@ -5,8 +5,10 @@
 # WORK/<target>.log. Needs the asan preset's build (scripts/build.sh asan) for the library's
 # targets and the fuzz-app preset's for the app's (fuzz_app_*: scripts/build.sh fuzz-app
 # --target fuzz_app_config ...).
-# --jobs J runs one target in J processes at once (libFuzzer's -fork=J: one run whose count is
-# the sum of its workers', printed on its "#N:" lines; for a slow target on several cores).
+# --jobs J runs one target in J processes at once on its one corpus (libFuzzer's -jobs=J
+# -workers=J: each RUNS / J executions, each picking up the others' inputs; their logs are
+# WORK/<target>.logs/fuzz-<i>.log). libFuzzer's -fork mode restarts its workers with short
+# jobs, which for the app's targets cost more than half their rate (docs/reliability.md).
 # Usage: scripts/fuzz.sh [--runs N] [--seconds S] [--jobs J] [--work DIR] [TARGET...]   (default: all)
 set -eu
 cd "$(dirname "$0")/.."
@@ -34,15 +36,20 @@ for t in $targets; do
   esac
   [ -x "$bin" ] || { echo "fuzz.sh: $bin not built ($how)" >&2; exit 1; }
   mkdir -p "$work/$t"
-  echo "== $t: up to $runs runs or $seconds s${jobs:+, $jobs process(es)}"
-  fork=""
-  [ "$jobs" -gt 1 ] && fork="-fork=$jobs"
+  echo "== $t: up to $runs runs or $seconds s, $jobs process(es)"
   status=0
-  # shellcheck disable=SC2086
-  (cd "$work" && ASAN_OPTIONS=detect_leaks=1 "$OLDPWD/$bin" $fork -runs="$runs" -max_total_time="$seconds" -timeout=10 \
-     -rss_limit_mb=2560 -report_slow_units=1 -print_final_stats=1 "$t" "$OLDPWD/tests/fuzz/corpus/$t" \
-     >"$t.log" 2>&1) || status=$?
-  grep -E "^Done|stat::number_of_executed_units|stat::slowest_unit_time_sec|stat::peak_rss_mb|Slowest unit|^INFO: fuzzed for" "$work/$t.log" || true
-  [ "$jobs" -gt 1 ] && grep -E "^#[0-9]+:" "$work/$t.log" | tail -1
-  [ "$status" -eq 0 ] || { echo "fuzz.sh: $t stopped with status $status (see $work/$t.log and crash-* in $work)"; exit "$status"; }
+  if [ "$jobs" -gt 1 ]; then
+    mkdir -p "$work/$t.logs"
+    (cd "$work/$t.logs" && ASAN_OPTIONS=detect_leaks=1 "$OLDPWD/$bin" -jobs="$jobs" -workers="$jobs" \
+       -runs="$((runs / jobs))" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2560 -report_slow_units=1 \
+       -print_final_stats=1 ../"$t" "$OLDPWD/tests/fuzz/corpus/$t" >../"$t.log" 2>&1) || status=$?
+    grep -E "^Done|stat::number_of_executed_units|stat::slowest_unit_time_sec|stat::peak_rss_mb|Slowest unit" \
+      "$work/$t.logs"/fuzz-*.log || true
+  else
+    (cd "$work" && ASAN_OPTIONS=detect_leaks=1 "$OLDPWD/$bin" -runs="$runs" -max_total_time="$seconds" -timeout=10 \
+       -rss_limit_mb=2560 -report_slow_units=1 -print_final_stats=1 "$t" "$OLDPWD/tests/fuzz/corpus/$t" \
+       >"$t.log" 2>&1) || status=$?
+    grep -E "^Done|stat::number_of_executed_units|stat::slowest_unit_time_sec|stat::peak_rss_mb|Slowest unit" "$work/$t.log" || true
+  fi
+  [ "$status" -eq 0 ] || { echo "fuzz.sh: $t stopped with status $status (see $work/$t.log and crash-* in $work or $work/$t.logs)"; exit "$status"; }
 done

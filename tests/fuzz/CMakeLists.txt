@@ -13,9 +13,9 @@ set(GWOT_FUZZ_TARGETS
   fuzz_assignment:15000
   fuzz_gromov:2500
   fuzz_batched:10000
-  fuzz_unbalanced:10000
-  fuzz_semirelaxed:5000
-  fuzz_graph_matching:3000
+  fuzz_unbalanced:40000
+  fuzz_semirelaxed:30000
+  fuzz_graph_matching:12000
 )
 foreach(entry IN LISTS GWOT_FUZZ_TARGETS)
   string(REPLACE ":" ";" parts "${entry}")
