@@ -86,6 +86,41 @@ def test_wasserstein_1d_equals_pot(u, v, p):
 
 
 @st.composite
+def unbalanced_problem(draw, max_n=6):
+    n, m = draw(st.integers(1, max_n)), draw(st.integers(1, max_n))
+    a = np.array(draw(st.lists(positive, min_size=n, max_size=n)))  # any masses: unbalanced
+    b = np.array(draw(st.lists(positive, min_size=m, max_size=m))) * draw(st.floats(0.2, 5.0))
+    M = draw(hnp.arrays(np.float64, (n, m), elements=st.floats(0, 5, allow_nan=False)))
+    return a, b, M
+
+
+@PROFILE
+@given(unbalanced_problem(), st.floats(0.1, 2.0), st.floats(0.1, 10.0))
+def test_sinkhorn_unbalanced_equals_pot(problem, reg, reg_m):
+    a, b, M = problem
+    G = gwot.sinkhorn_unbalanced(a, b, M, reg, reg_m, numItermax=40, stopThr=0, warn=False)
+    Gp = ot.sinkhorn_unbalanced(a, b, M, reg, reg_m, numItermax=40, stopThr=0)
+    np.testing.assert_allclose(G, Gp, rtol=1e-9, atol=1e-12)
+    assert np.all(G >= 0)
+
+
+@PROFILE
+@given(st.integers(2, 6), st.integers(1, 4), st.floats(0.2, 2.0), st.integers(0, 2**31 - 1))
+def test_barycenter_equals_pot(n, k, reg, seed):
+    # POT's start (start='pot') and uniform weights: the same iterates as ot.barycenter.
+    rng = np.random.default_rng(seed)
+    A = rng.uniform(0.1, 1.0, (n, k))
+    A /= A.sum(0)
+    x = np.arange(n, dtype=float)[:, None]
+    M = ot.dist(x, x)
+    M /= M.max()
+    b = gwot.barycenter(A, M, reg, numItermax=30, stopThr=0, warn=False, start="pot")
+    bp = ot.barycenter(A, M, reg, numItermax=30, stopThr=0, warn=False)
+    np.testing.assert_allclose(b, bp, rtol=1e-9, atol=1e-12)
+    assert np.all(b >= 0)
+
+
+@st.composite
 def gw_problem(draw):
     n, m = draw(st.integers(2, 6)), draw(st.integers(2, 6))
     seed = draw(st.integers(0, 2**31 - 1))
