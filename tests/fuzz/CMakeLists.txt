@@ -3,7 +3,7 @@
 # (tests/fuzz/smoke.sh). Long runs: docs/reliability.md. The library itself is compiled with
 # -fsanitize=fuzzer-no-link in this build (cmake/GwotCompilerFlags.cmake), so the fuzzer sees
 # its coverage; GWOT_SANITIZE adds ASan + UBSan (the asan preset).
-# target:executions of its smoke run (about 5 s each under ASan on the 2-core CI machine; a fixed
+# target:executions of its smoke run (1 to 5 s each under ASan on the 2-core CI machine; a fixed
 # count keeps the smoke runs deterministic: docs/reliability.md).
 set(GWOT_FUZZ_TARGETS
   fuzz_matrix_market:40000
