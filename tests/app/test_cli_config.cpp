@@ -291,10 +291,10 @@ TEST_CASE("cli: unknown keys and malformed overrides") {
 
 TEST_CASE("cli: suggestions for unknown keys stay within their tolerance") {
   // Tolerance min(3, max(1, length / 3)) edits: three edits of a long key suggest it, four do not.
-  CHECK(starts_with(override_error("finetune.select_epsilon_annealXtimeXX=1"),
-                    "unknown key 'finetune.select_epsilon_annealXtimeXX'; did you mean 'finetune.select_epsilon_anneal_time'?"));
-  CHECK(starts_with(override_error("finetune.select_epsilon_annealXtimeXXX=1"),
-                    "unknown key 'finetune.select_epsilon_annealXtimeXXX' valid keys:"));
+  CHECK(starts_with(override_error("finetune.select_epsilon_annealZtimeZZ=1"),
+                    "unknown key 'finetune.select_epsilon_annealZtimeZZ'; did you mean 'finetune.select_epsilon_anneal_time'?"));
+  CHECK(starts_with(override_error("finetune.select_epsilon_annealZtimeZZZ=1"),
+                    "unknown key 'finetune.select_epsilon_annealZtimeZZZ' valid keys:"));
   // A key far longer than any (what fuzzing tried most): the list, no suggestion.
   CHECK(starts_with(override_error(std::string(500, 'q') + "=1"), "unknown key 'qqqq"));
   CHECK(override_error(std::string(500, 'q') + "=1").find("did you mean") == std::string::npos);
